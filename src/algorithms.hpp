@@ -1,0 +1,47 @@
+// The trainer's algorithms: each one declares its options (with the paper's defaults) and runs
+// one training run from them. The `train` command picks one by --algo.
+#pragma once
+#include <boost/program_options.hpp>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace micarl {
+
+namespace po = boost::program_options;
+
+// A bad option value: the trainer prints the message and exits with status 2.
+struct ConfigError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// What every run has, whatever the algorithm.
+struct RunSpec {
+  std::string algo;
+  std::string env_id;
+  std::uint64_t seed = 1;
+  int eval_episodes = 10;
+  std::string out;     // results CSV; empty: no file
+  bool quiet = false;  // no progress lines
+};
+
+struct Algorithm {
+  std::string name;
+  std::string summary;
+  std::function<void(po::options_description&)> add_options;
+  // Reads and validates its options (ConfigError before any work), trains, writes the results.
+  std::function<void(const po::variables_map&, const RunSpec&)> run;
+};
+
+const std::vector<Algorithm>& algorithms();
+
+// Checks a bound: throws ConfigError "--name must be ... (got X)".
+template <class T>
+void require_positive(const po::variables_map& vm, const char* name) {
+  const T v = vm[name].as<T>();
+  if (!(v > T(0))) throw ConfigError(std::string("--") + name + " must be positive (got " + std::to_string(v) + ")");
+}
+
+}  // namespace micarl

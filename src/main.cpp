@@ -1,0 +1,144 @@
+// build/micarl: the package's one command-line program.
+//   micarl train --algo micarl|dqn|a2c --env ID [options] [--config FILE.ini]
+//   micarl replay --reference FILE.csv [--env ID]
+// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "algorithms.hpp"
+#include "environment.hpp"
+#include "replay.hpp"
+#include "run_log.hpp"
+
+namespace micarl {
+namespace {
+
+constexpr int kBadInput = 2;
+constexpr int kDiverged = 3;
+
+po::options_description common_options(RunSpec& spec, std::string& config) {
+  po::options_description common("Every algorithm");
+  std::string algos, envs;
+  for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
+  for (const auto& e : environment_ids()) envs += (envs.empty() ? "" : ", ") + e;
+  common.add_options()
+      ("help,h", "list every option with its default")
+      ("config", po::value(&config), "INI file with the same keys (the command line overrides it)")
+      ("algo", po::value(&spec.algo)->required(), algos.c_str())
+      ("env", po::value(&spec.env_id)->required(), envs.c_str())
+      ("seed", po::value(&spec.seed)->default_value(1), "random seed of the run")
+      ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
+       "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
+      ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
+      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr");
+  return common;
+}
+
+const Algorithm& find_algorithm(const std::string& name) {
+  for (const auto& a : algorithms())
+    if (a.name == name) return a;
+  std::string known;
+  for (const auto& a : algorithms()) known += " " + a.name;
+  throw ConfigError("unknown algorithm '" + name + "' (known:" + known + ")");
+}
+
+// The algorithm is named on the command line or in the config file: find it first, so that
+// only its own options are accepted afterwards.
+std::string algorithm_name(int argc, char** argv) {
+  po::options_description first;
+  std::string algo, config;
+  first.add_options()("algo", po::value(&algo))("config", po::value(&config));
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(first).allow_unregistered().run(), vm);
+  po::notify(vm);
+  if (algo.empty() && !config.empty()) {
+    std::ifstream in(config);
+    if (!in) throw ConfigError("cannot read config file " + config);
+    po::store(po::parse_config_file(in, first, /*allow_unregistered=*/true), vm);
+    po::notify(vm);
+  }
+  return algo;
+}
+
+int train(int argc, char** argv) {
+  RunSpec spec;
+  std::string config;
+  po::options_description common = common_options(spec, config);
+
+  const std::string name = algorithm_name(argc, argv);
+  bool help = false;
+  for (int i = 1; i < argc; ++i) help |= std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h";
+  if (help || name.empty()) {
+    po::options_description all("micarl train: one training run");
+    all.add(common);
+    for (const auto& a : algorithms()) {
+      po::options_description own("--algo " + a.name + ": " + a.summary);
+      a.add_options(own);
+      all.add(own);
+    }
+    std::cout << all << "\n";
+    if (help) return 0;
+    throw ConfigError("missing --algo");
+  }
+  const Algorithm& algorithm = find_algorithm(name);
+  po::options_description own(algorithm.name);
+  algorithm.add_options(own);
+  po::options_description accepted;
+  accepted.add(common).add(own);
+
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(accepted).run(), vm);
+  if (vm.count("config")) {
+    const std::string file = vm["config"].as<std::string>();
+    std::ifstream in(file);
+    if (!in) throw ConfigError("cannot read config file " + file);
+    try {
+      po::store(po::parse_config_file(in, accepted), vm);  // values already set on the command line stay
+    } catch (const po::error& e) {
+      throw ConfigError(file + ": " + e.what());
+    }
+  }
+  po::notify(vm);
+  make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
+  if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
+  algorithm.run(vm, spec);
+  return 0;
+}
+
+int usage() {
+  std::cerr << "usage: micarl train --algo micarl|dqn|a2c --env ID [options]   (micarl train --help)\n"
+               "       micarl replay --reference FILE.csv [--env ID]\n";
+  return kBadInput;
+}
+
+}  // namespace
+}  // namespace micarl
+
+int main(int argc, char** argv) {
+  using namespace micarl;
+  if (argc < 2) return usage();
+  const std::string command = argv[1];
+  try {
+    if (command == "train") return train(argc - 1, argv + 1);
+    if (command == "replay") return replay_command(argc - 1, argv + 1);
+    if (command == "--help" || command == "-h" || command == "help") {
+      usage();
+      return 0;
+    }
+    std::cerr << "micarl: unknown command '" << command << "'\n";
+    return usage();
+  } catch (const Divergence& e) {
+    std::cerr << "micarl: " << e.what() << "; nothing was stored\n";
+    return kDiverged;
+  } catch (const po::error& e) {
+    std::cerr << "micarl: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "micarl: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "micarl: " << e.what() << "\n";
+    return kBadInput;
+  }
+}

@@ -1,0 +1,88 @@
+#include "run_log.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+namespace micarl {
+
+namespace {
+
+std::string partial_path(const std::string& path) { return path + ".partial"; }
+
+void print_number(std::FILE* f, double x) {
+  if (std::isnan(x))
+    std::fputs("nan", f);
+  else
+    std::fprintf(f, "%.9g", x);
+}
+
+std::string duration(double seconds) {
+  char buf[32];
+  long s = std::lround(seconds);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", s);
+  return buf;
+}
+
+}  // namespace
+
+const char* RunLog::header() { return "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"; }
+
+RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet)
+    : path_(std::move(path)), label_(std::move(label)), total_rows_(total_rows), quiet_(quiet),
+      start_(std::chrono::steady_clock::now()) {
+  if (path_.empty()) return;
+  const std::string partial = partial_path(path_);
+  file_ = std::fopen(partial.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
+  std::fprintf(file_, "%s\n", header());
+}
+
+RunLog::~RunLog() {
+  if (file_) std::fclose(file_);  // an unfinished run keeps only FILE.partial
+}
+
+double RunLog::elapsed_seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunLog::add(const RunRow& row) {
+  const double seconds = elapsed_seconds();
+  // A diverging run stops here: NaN or Inf in what the run measures (entropy and kl may be
+  // "not applicable" NaN for DQN, but never infinite).
+  if (!std::isfinite(row.loss) || !std::isfinite(row.reward) || std::isinf(row.eval_reward) ||
+      std::isinf(row.entropy) || std::isinf(row.kl))
+    throw Divergence(label_ + ": diverged at row " + std::to_string(row.iteration) + " (loss " +
+                     std::to_string(row.loss) + ", reward " + std::to_string(row.reward) + ")");
+  if (file_) {
+    std::fprintf(file_, "%ld,%ld,", row.iteration, row.steps);
+    for (double x : {row.reward, row.eval_reward, row.loss, row.entropy, row.kl}) {
+      print_number(file_, x);
+      std::fputc(',', file_);
+    }
+    std::fprintf(file_, "%ld,%.3f\n", row.hidden, seconds);
+    std::fflush(file_);
+  }
+  if (!quiet_) {
+    const double eta = row.iteration > 0 ? seconds / row.iteration * (total_rows_ - row.iteration) : 0;
+    std::fprintf(stderr, "[%s] %ld/%ld steps %ld reward %.2f eval %.2f loss %.4g %.1fs ETA %s\n",
+                 label_.c_str(), row.iteration, total_rows_, row.steps, row.reward, row.eval_reward,
+                 row.loss, seconds, duration(eta).c_str());
+  }
+}
+
+void RunLog::finish() {
+  if (!file_) return;
+  std::fclose(file_);
+  file_ = nullptr;
+  const std::string partial = partial_path(path_);
+  if (std::rename(partial.c_str(), path_.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + partial + " to " + path_ + ": " + std::strerror(errno));
+}
+
+}  // namespace micarl

@@ -1,0 +1,59 @@
+// The results file of one training run, shared by every algorithm.
+//
+// One CSV row per iteration (MicaRL) or per 10 000 steps (baselines), with a header that
+// pandas, gnuplot and spreadsheets read directly. Rows are written to FILE.partial as they come
+// and the file is renamed to FILE only when the run is complete, so a file under its final name
+// is always a finished run and an interrupted or failed run never overwrites a stored result.
+#pragma once
+#include <chrono>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace micarl {
+
+constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();
+
+struct RunRow {
+  long iteration = 0;       // 1-based row index
+  long steps = 0;           // environment steps so far
+  double reward = 0;        // mean return of the last 20 completed training episodes
+  double eval_reward = kNotApplicable;  // mean return of the evaluation episodes
+  double loss = 0;          // the algorithm's own Bellman / critic residual
+  double entropy = kNotApplicable;      // mean normalised policy entropy (0..1)
+  double kl = kNotApplicable;           // mean KL(new || old) between successive policies
+  long hidden = 0;          // hidden units of the network
+};
+
+// Thrown when a run produces NaN or Inf: the run stops and nothing is stored.
+struct Divergence : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class RunLog {
+ public:
+  // `label` prefixes the progress lines; `total_rows` gives the ETA. An empty path logs nowhere.
+  RunLog(std::string path, std::string label, long total_rows, bool quiet = false);
+  ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
+
+  // Checks the row for divergence, appends it and prints a progress line to stderr.
+  void add(const RunRow& row);
+
+  // The run is complete: FILE.partial becomes FILE.
+  void finish();
+
+  double elapsed_seconds() const;
+  static const char* header();
+
+ private:
+  std::string path_, label_;
+  long total_rows_;
+  bool quiet_;
+  std::FILE* file_ = nullptr;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace micarl

@@ -1,0 +1,61 @@
+// The results file: header, atomic completion, divergence stops.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "run_log.hpp"
+
+using namespace micarl;
+
+namespace {
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+}  // namespace
+
+TEST_CASE("a results file appears under its name only when the run is complete") {
+  const std::string path = "build/test_run_log.csv";
+  std::remove(path.c_str());
+  {
+    RunLog log(path, "test", 2, /*quiet=*/true);
+    RunRow row;
+    row.iteration = 1;
+    row.steps = 10;
+    row.reward = 9.5;
+    row.loss = 0.25;
+    log.add(row);
+    CHECK_FALSE(exists(path));
+    CHECK(exists(path + ".partial"));
+    log.finish();
+  }
+  CHECK(exists(path));
+  CHECK_FALSE(exists(path + ".partial"));
+  const std::string text = read_file(path);
+  CHECK(text.rfind(std::string(RunLog::header()) + "\n1,10,9.5,nan,0.25,nan,nan,0,", 0) == 0);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a diverging row stops the run and leaves a stored result untouched") {
+  const std::string path = "build/test_run_log_kept.csv";
+  { std::ofstream(path) << "stored\n"; }
+  {
+    RunLog log(path, "test", 2, true);
+    RunRow row;
+    row.iteration = 1;
+    row.loss = std::nan("");
+    CHECK_THROWS_AS(log.add(row), Divergence);
+    row.loss = 1;
+    row.reward = INFINITY;
+    CHECK_THROWS_AS(log.add(row), Divergence);
+  }
+  CHECK(read_file(path) == "stored\n");
+  std::remove(path.c_str());
+  std::remove((path + ".partial").c_str());
+}
