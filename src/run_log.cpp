@@ -53,9 +53,9 @@ double RunLog::elapsed_seconds() const {
 
 void RunLog::add(const RunRow& row) {
   const double seconds = elapsed_seconds();
-  // A diverging run stops here: NaN or Inf in what the run measures (entropy and kl may be
-  // "not applicable" NaN for DQN, but never infinite).
-  if (!std::isfinite(row.loss) || !std::isfinite(row.reward) || std::isinf(row.eval_reward) ||
+  // A diverging run stops here: a NaN or Inf loss, or an infinite figure. (NaN elsewhere means
+  // "not applicable": entropy and kl for DQN, reward before any episode has completed.)
+  if (!std::isfinite(row.loss) || std::isinf(row.reward) || std::isinf(row.eval_reward) ||
       std::isinf(row.entropy) || std::isinf(row.kl))
     throw Divergence(label_ + ": diverged at row " + std::to_string(row.iteration) + " (loss " +
                      std::to_string(row.loss) + ", reward " + std::to_string(row.reward) + ")");

@@ -59,3 +59,20 @@ TEST_CASE("a diverging row stops the run and leaves a stored result untouched") 
   std::remove(path.c_str());
   std::remove((path + ".partial").c_str());
 }
+
+#include "episode_returns.hpp"
+
+TEST_CASE("the reward column is the mean of the last 20 completed episodes over all copies") {
+  EpisodeReturns returns(2, 20);
+  CHECK(std::isnan(returns.mean()));
+  for (int e = 0; e < 25; ++e) {  // copy 0: episodes of return e (three steps each)
+    returns.add(0, 1.0, false);
+    returns.add(0, e - 2.0, false);
+    returns.add(0, 1.0, true);
+  }
+  returns.add(1, 1000.0, false);  // an unfinished episode does not count
+  CHECK(returns.episodes() == 25);
+  CHECK(returns.mean() == doctest::Approx((5 + 24) / 2.0));  // episodes 5..24
+  returns.add(1, 0.0, true);
+  CHECK(returns.mean() == doctest::Approx((6 + 24) * 19 / 2.0 / 20 + 1000.0 / 20));
+}

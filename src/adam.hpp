@@ -1,0 +1,51 @@
+// Adam with PyTorch's update formulas (torch.optim.Adam, no weight decay, no amsgrad):
+//   m <- b1 m + (1-b1) g,  v <- b2 v + (1-b2) g^2,
+//   p <- p - (lr / (1-b1^t)) * m / (sqrt(v) / sqrt(1-b2^t) + eps).
+// The parameters are one flat float vector (the trainable weights laid out contiguously).
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+
+namespace micarl {
+
+struct AdamSettings {
+  double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+};
+
+class Adam {
+ public:
+  using Settings = AdamSettings;
+
+  explicit Adam(Eigen::Index size = 0, Settings settings = {}) : settings_(settings) { resize(size); }
+
+  // Fresh state (zero moments, t = 0) for `size` parameters.
+  void resize(Eigen::Index size) {
+    m_.setZero(size);
+    v_.setZero(size);
+    t_ = 0;
+  }
+  void reset() { resize(m_.size()); }
+
+  const Settings& settings() const { return settings_; }
+  long steps() const { return t_; }
+
+  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
+    ++t_;
+    const float b1 = static_cast<float>(settings_.beta1), b2 = static_cast<float>(settings_.beta2);
+    const double bias_correction1 = 1 - std::pow(settings_.beta1, static_cast<double>(t_));
+    const double bias_correction2 = 1 - std::pow(settings_.beta2, static_cast<double>(t_));
+    const float step_size = static_cast<float>(settings_.lr / bias_correction1);
+    const float sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
+    const float eps = static_cast<float>(settings_.eps);
+    m_ = b1 * m_ + (1 - b1) * grad.array();
+    v_ = b2 * v_ + (1 - b2) * grad.array().square();
+    params.array() -= step_size * m_ / (v_.sqrt() / sqrt_bc2 + eps);
+  }
+
+ private:
+  Settings settings_;
+  Eigen::ArrayXf m_, v_;
+  long t_ = 0;
+};
+
+}  // namespace micarl
