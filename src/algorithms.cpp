@@ -3,11 +3,9 @@
 namespace micarl {
 
 // Each algorithm file provides one factory; the list below is the whole registry.
-Algorithm micarl_algorithm();
 
 const std::vector<Algorithm>& algorithms() {
   static const std::vector<Algorithm> all = {
-      micarl_algorithm(),
   };
   return all;
 }

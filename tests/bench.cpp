@@ -5,7 +5,5 @@
 
 int main() {
   micarl::bench::environments();
-  micarl::bench::micarl();
-  micarl::bench::baselines();
   return 0;
 }
