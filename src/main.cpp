@@ -1,6 +1,7 @@
 // build/micarl: the package's one command-line program.
 //   micarl train --algo micarl|dqn|a2c --env ID [options] [--config FILE.ini]
 //   micarl replay --reference FILE.csv [--env ID]
+//   micarl summarize --out MEAN.csv RUN.csv...
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
 #include <cstdio>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "environment.hpp"
 #include "replay.hpp"
 #include "run_log.hpp"
+#include "summarize_command.hpp"
 
 namespace micarl {
 namespace {
@@ -108,7 +110,8 @@ int train(int argc, char** argv) {
 
 int usage() {
   std::cerr << "usage: micarl train --algo micarl|dqn|a2c --env ID [options]   (micarl train --help)\n"
-               "       micarl replay --reference FILE.csv [--env ID]\n";
+               "       micarl replay --reference FILE.csv [--env ID]\n"
+               "       micarl summarize --out MEAN.csv RUN.csv...\n";
   return kBadInput;
 }
 
@@ -122,6 +125,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "train") return train(argc - 1, argv + 1);
     if (command == "replay") return replay_command(argc - 1, argv + 1);
+    if (command == "summarize") return summarize_command(argc - 1, argv + 1);
     if (command == "--help" || command == "-h" || command == "help") {
       usage();
       return 0;
@@ -131,13 +135,7 @@ int main(int argc, char** argv) {
   } catch (const Divergence& e) {
     std::cerr << "micarl: " << e.what() << "; nothing was stored\n";
     return kDiverged;
-  } catch (const po::error& e) {
-    std::cerr << "micarl: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "micarl: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // bad options, values or files: one line naming the problem
     std::cerr << "micarl: " << e.what() << "\n";
     return kBadInput;
   }

@@ -10,13 +10,6 @@ namespace {
 
 std::string partial_path(const std::string& path) { return path + ".partial"; }
 
-void print_number(std::FILE* f, double x) {
-  if (std::isnan(x))
-    std::fputs("nan", f);
-  else
-    std::fprintf(f, "%.9g", x);
-}
-
 std::string duration(double seconds) {
   char buf[32];
   long s = std::lround(seconds);
@@ -30,6 +23,13 @@ std::string duration(double seconds) {
 }
 
 }  // namespace
+
+void write_csv_number(std::FILE* f, double x) {
+  if (std::isnan(x))
+    std::fputs("nan", f);
+  else
+    std::fprintf(f, "%.9g", x);
+}
 
 const char* RunLog::header() { return "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"; }
 
@@ -62,7 +62,7 @@ void RunLog::add(const RunRow& row) {
   if (file_) {
     std::fprintf(file_, "%ld,%ld,", row.iteration, row.steps);
     for (double x : {row.reward, row.eval_reward, row.loss, row.entropy, row.kl}) {
-      print_number(file_, x);
+      write_csv_number(file_, x);
       std::fputc(',', file_);
     }
     std::fprintf(file_, "%ld,%.3f\n", row.hidden, seconds);

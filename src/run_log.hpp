@@ -31,6 +31,9 @@ struct Divergence : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Writes x as results files store numbers: "%.9g", or "nan" for not applicable.
+void write_csv_number(std::FILE* f, double x);
+
 class RunLog {
  public:
   // `label` prefixes the progress lines; `total_rows` gives the ETA. An empty path logs nowhere.

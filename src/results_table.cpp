@@ -1,0 +1,138 @@
+#include "results_table.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "run_log.hpp"
+
+namespace micarl {
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  std::string field;
+  while (std::getline(ss, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+[[noreturn]] void fail(const std::string& path, long line, const std::string& what) {
+  throw ResultsFileError(path + ":" + std::to_string(line) + ": " + what);
+}
+
+}  // namespace
+
+int ResultsTable::column(const std::string& name) const {
+  for (size_t k = 0; k < columns.size(); ++k)
+    if (columns[k] == name) return static_cast<int>(k);
+  throw ResultsFileError(path + ": no column '" + name + "'");
+}
+
+std::vector<double> ResultsTable::values(const std::string& name) const {
+  const int k = column(name);
+  std::vector<double> out;
+  for (const auto& row : rows) out.push_back(row[k]);
+  return out;
+}
+
+ResultsTable read_results(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ResultsFileError(path + ": cannot read: " + std::strerror(errno));
+  ResultsTable table;
+  table.path = path;
+  std::string line;
+  long number = 0;
+  if (!std::getline(in, line)) fail(path, 1, "empty file (expected the header)");
+  ++number;
+  table.columns = split_csv_line(line);
+  while (std::getline(in, line)) {
+    ++number;
+    const auto fields = split_csv_line(line);
+    if (fields.size() != table.columns.size())
+      fail(path, number, std::to_string(fields.size()) + " fields, the header has " + std::to_string(table.columns.size()));
+    std::vector<double> row;
+    for (size_t k = 0; k < fields.size(); ++k) {
+      const std::string& f = fields[k];
+      char* end = nullptr;
+      const double x = std::strtod(f.c_str(), &end);
+      if (f.empty() || *end != '\0') fail(path, number, "column '" + table.columns[k] + "': '" + f + "' is not a number");
+      row.push_back(x);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (table.rows.empty()) fail(path, number, "no rows");
+  table.column("steps");
+  return table;
+}
+
+ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
+  if (runs.empty()) throw ResultsFileError("no results files to average");
+  const ResultsTable& first = runs.front();
+  for (const auto& run : runs) {
+    if (run.columns != first.columns) throw ResultsFileError(run.path + ": columns differ from " + first.path);
+    if (run.rows.size() != first.rows.size())
+      throw ResultsFileError(run.path + ": " + std::to_string(run.rows.size()) + " rows, " + first.path + " has " +
+                             std::to_string(first.rows.size()));
+    if (run.values("steps") != first.values("steps")) throw ResultsFileError(run.path + ": steps differ from " + first.path);
+  }
+  ResultsTable out;
+  out.path = "mean of " + std::to_string(runs.size()) + " runs";
+  const int iteration = first.column("iteration"), steps = first.column("steps");
+  out.columns = {"iteration", "steps"};
+  std::vector<int> measured;
+  for (size_t k = 0; k < first.columns.size(); ++k) {
+    if (static_cast<int>(k) == iteration || static_cast<int>(k) == steps) continue;
+    measured.push_back(static_cast<int>(k));
+    out.columns.push_back(first.columns[k] + "_mean");
+    out.columns.push_back(first.columns[k] + "_std");
+  }
+  out.columns.push_back("runs");
+  for (size_t r = 0; r < first.rows.size(); ++r) {
+    std::vector<double> row = {first.rows[r][iteration], first.rows[r][steps]};
+    for (int k : measured) {
+      // Mean and (population) standard deviation over the runs where the figure exists.
+      double sum = 0, sum2 = 0;
+      int count = 0;
+      for (const auto& run : runs) {
+        const double x = run.rows[r][k];
+        if (std::isnan(x)) continue;
+        sum += x;
+        ++count;
+      }
+      const double mean = count ? sum / count : NAN;
+      for (const auto& run : runs)
+        if (!std::isnan(run.rows[r][k])) sum2 += (run.rows[r][k] - mean) * (run.rows[r][k] - mean);
+      row.push_back(mean);
+      row.push_back(count ? std::sqrt(sum2 / count) : NAN);
+    }
+    row.push_back(static_cast<double>(runs.size()));
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+void write_results(const ResultsTable& table, const std::string& path) {
+  const std::string partial = path + ".partial";
+  std::FILE* f = std::fopen(partial.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
+  for (size_t k = 0; k < table.columns.size(); ++k) std::fprintf(f, "%s%s", k ? "," : "", table.columns[k].c_str());
+  std::fputc('\n', f);
+  for (const auto& row : table.rows) {
+    for (size_t k = 0; k < row.size(); ++k) {
+      if (k) std::fputc(',', f);
+      write_csv_number(f, row[k]);
+    }
+    std::fputc('\n', f);
+  }
+  if (std::fclose(f) != 0 || std::rename(partial.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+}  // namespace micarl
