@@ -21,6 +21,7 @@ DEBIAN_PACKAGES := g++ make libeigen3-dev libboost-program-options-dev doctest-d
 
 .PHONY: all deps test bench help clean
 .DEFAULT_GOAL := all
+.SECONDEXPANSION:
 
 all: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
@@ -29,6 +30,9 @@ help:
 	@echo "make               build build/micarl (installs missing Debian packages first)"
 	@echo "make test          build and run the test suite (doctest)"
 	@echo "make bench         single-thread speed figures, one 'bench: NAME VALUE UNIT' line each"
+	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
+	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
+	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/"
 
@@ -66,6 +70,58 @@ test: deps
 bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/bench
 	@$(BUILD)/bench
+
+# ---------------------------------------------------------------------------------------------
+# The paper's experiments. One configuration = one INI file in configs/; one run = one seed of it,
+# stored as results/runs/CONFIG/seedK.csv. A stored run is never redone: the binary and the
+# config are order-only prerequisites, and a run's file appears only when the run is complete.
+# `make -j2 reproduce` runs two at a time.
+
+SEEDS  := 1 2 3 4 5
+ENVS   := CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0
+# The paper's best MicaRL setting per environment (Sec. 5).
+BEST_CartPole-v1    := n10-eta0.1
+BEST_Acrobot-v1     := n50-eta1
+BEST_Pendulum-v1    := n50-eta0.1
+BEST_MountainCar-v0 := n50-eta0.1
+ETA_OF = $(lastword $(subst -, ,$(BEST_$(1))))
+
+MAIN_CONFIGS := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e) dqn-$e a2c-$e)
+N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ETA_OF,$e)))
+runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),results/runs/$c/seed$s.csv))
+means_of = $(foreach c,$(1),results/mean/$c.csv)
+
+.PHONY: reproduce runs figures figure-zoom figure-4env figure-n
+.SECONDARY:
+
+JOBS ?= $(shell nproc)
+reproduce: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@$(MAKE) --no-print-directory -j$(JOBS) figures
+
+runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+
+results/runs/%.csv: | $(BUILD)/micarl
+	@mkdir -p $(@D)
+	@test -f configs/$(*D).ini || { echo "no configuration configs/$(*D).ini"; exit 2; }
+	$(BUILD)/micarl train --config configs/$(*D).ini --seed $(patsubst seed%,%,$(*F)) --out $@
+
+# Mean and standard deviation over the five seeds of a configuration.
+results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl
+	@mkdir -p $(@D)
+	$(BUILD)/micarl summarize --out $@ $^
+
+figures: figure-zoom figure-4env figure-n
+figure-zoom: figures/zoom.png
+figure-4env: figures/4env.png
+figure-n: figures/n.png
+
+figures/zoom.png: figures/zoom.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
+figures/4env.png: figures/4env.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
+figures/n.png: figures/n.gp figures/common.gp $(call means_of,$(N_CONFIGS))
+figures/%.png:
+	gnuplot -e "best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
+	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'" figures/$*.gp
 
 clean:
 	rm -rf $(BUILD)

@@ -1,0 +1,19 @@
+# Figure "n" (paper appendix Fig. 4): MicaRL's training reward with n = 10, 20, 50 new units per
+# iteration, at each environment's best eta; mean over five seeds, shaded +-1 std.
+load "figures/common.gp"
+set terminal pngcairo size 1800,420 font "Sans,10" noenhanced
+set output "figures/n.png"
+set multiplot layout 1,4
+envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
+bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
+do for [k = 1:4] {
+  env = word(envs, k)
+  eta = substr(word(bests, k), strstrt(word(bests, k), "-") + 1, 99)
+  set title env." (eta = ".substr(eta, 4, 99).")"
+  set ylabel "return"
+  plot for [n in "10 20 50"] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) \
+         with filledcurves lc rgb value("color_n".n) notitle, \
+       for [n in "10 20 50"] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(mid(micarl_reward)) \
+         with lines lw 2 lc rgb value("color_n".n) title "n = ".n
+}
+unset multiplot

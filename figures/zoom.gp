@@ -1,0 +1,24 @@
+# Figure "zoom" (paper Fig. 2): reward curves near their final values on CartPole-v1,
+# Acrobot-v1 and Pendulum-v1; MicaRL (training reward) vs DQN and A2C (evaluation reward);
+# mean over five seeds, shaded +-1 standard deviation.
+load "figures/common.gp"
+set output "figures/zoom.png"
+set multiplot layout 1,3
+envs = "CartPole-v1 Acrobot-v1 Pendulum-v1"
+bests = best_cartpole." ".best_acrobot." ".best_pendulum
+ylow = "300 -200 -600"
+yhigh = "520 -50 -100"
+do for [k = 1:3] {
+  env = word(envs, k)
+  m = "micarl-".env."-".word(bests, k)
+  set title env
+  set ylabel "return"
+  set yrange [word(ylow, k):word(yhigh, k)]
+  plot mean(m) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) with filledcurves lc rgb color_micarl notitle, \
+       mean(m) using (million_steps(0)):(mid(micarl_reward)) with lines lw 2 lc rgb color_micarl title "MicaRL ".word(bests, k), \
+       mean("dqn-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_dqn notitle, \
+       mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN", \
+       mean("a2c-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_a2c notitle, \
+       mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C"
+}
+unset multiplot
