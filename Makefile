@@ -33,6 +33,7 @@ help:
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
+	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/"
 
@@ -91,13 +92,14 @@ N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ET
 runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),results/runs/$c/seed$s.csv))
 means_of = $(foreach c,$(1),results/mean/$c.csv)
 
-.PHONY: reproduce runs figures figure-zoom figure-4env figure-n
+.PHONY: reproduce runs figures figure-zoom figure-4env figure-n claims
 .SECONDARY:
 
 JOBS ?= $(shell nproc)
 reproduce: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@$(MAKE) --no-print-directory -j$(JOBS) figures
+	@$(MAKE) --no-print-directory claims
 
 runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
 
@@ -110,6 +112,11 @@ results/runs/%.csv: | $(BUILD)/micarl
 results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl
 	@mkdir -p $(@D)
 	$(BUILD)/micarl summarize --out $@ $^
+
+# A verdict on each claim of the paper, from whatever runs are stored (missing ones: "not run").
+claims: | $(BUILD)/micarl
+	$(BUILD)/micarl claims --results results --out results/claims.md \
+	  --best $(foreach e,$(ENVS),$e=$(BEST_$e))
 
 figures: figure-zoom figure-4env figure-n
 figure-zoom: figures/zoom.png

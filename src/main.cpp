@@ -2,12 +2,14 @@
 //   micarl train --algo micarl|dqn|a2c --env ID [options] [--config FILE.ini]
 //   micarl replay --reference FILE.csv [--env ID]
 //   micarl summarize --out MEAN.csv RUN.csv...
+//   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
 #include "algorithms.hpp"
+#include "claims.hpp"
 #include "environment.hpp"
 #include "replay.hpp"
 #include "run_log.hpp"
@@ -111,7 +113,8 @@ int train(int argc, char** argv) {
 int usage() {
   std::cerr << "usage: micarl train --algo micarl|dqn|a2c --env ID [options]   (micarl train --help)\n"
                "       micarl replay --reference FILE.csv [--env ID]\n"
-               "       micarl summarize --out MEAN.csv RUN.csv...\n";
+               "       micarl summarize --out MEAN.csv RUN.csv...\n"
+               "       micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]\n";
   return kBadInput;
 }
 
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
     if (command == "train") return train(argc - 1, argv + 1);
     if (command == "replay") return replay_command(argc - 1, argv + 1);
     if (command == "summarize") return summarize_command(argc - 1, argv + 1);
+    if (command == "claims") return claims_command(argc - 1, argv + 1);
     if (command == "--help" || command == "-h" || command == "help") {
       usage();
       return 0;
