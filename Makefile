@@ -33,6 +33,7 @@ help:
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
+	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
 	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/"
@@ -92,7 +93,7 @@ N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ET
 runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),results/runs/$c/seed$s.csv))
 means_of = $(foreach c,$(1),results/mean/$c.csv)
 
-.PHONY: reproduce runs figures figure-zoom figure-4env figure-n claims
+.PHONY: reproduce runs sweep figures figure-zoom figure-4env figure-n claims
 .SECONDARY:
 
 JOBS ?= $(shell nproc)
@@ -100,8 +101,24 @@ reproduce: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@$(MAKE) --no-print-directory -j$(JOBS) figures
 	@$(MAKE) --no-print-directory claims
+	@$(MAKE) --no-print-directory -j$(JOBS) sweep
+	@$(MAKE) --no-print-directory claims
 
 runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+
+# The sweep (Sec. 5): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv, settings from the name.
+SWEEP_N   := 10 20 50
+SWEEP_ETA := 0.01 0.1 0.5 1 5
+SWEEP_E   := 64 128
+SWEEP_RUNS := $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
+                results/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
+sweep: $(SWEEP_RUNS)
+sweep_word = $(word $(1),$(subst -, ,$(2)))
+results/runs/sweep/%.csv: | $(BUILD)/micarl
+	@mkdir -p $(@D)
+	$(BUILD)/micarl train --config configs/sweep.ini --seed $(patsubst seed%,%,$(*F)) --out $@ \
+	  --env $(call sweep_word,2,$(*D))-$(call sweep_word,3,$(*D)) --n $(patsubst n%,%,$(call sweep_word,4,$(*D))) \
+	  --eta $(patsubst eta%,%,$(call sweep_word,5,$(*D))) --epochs $(patsubst E%,%,$(call sweep_word,6,$(*D)))
 
 results/runs/%.csv: | $(BUILD)/micarl
 	@mkdir -p $(@D)
