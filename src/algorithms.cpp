@@ -3,9 +3,11 @@
 namespace micarl {
 
 // Each algorithm file provides one factory; the list below is the whole registry.
+Algorithm micarl_algorithm();  // src/micarl.cpp
 
 const std::vector<Algorithm>& algorithms() {
   static const std::vector<Algorithm> all = {
+      micarl_algorithm(),
   };
   return all;
 }

@@ -1,0 +1,381 @@
+#include "micarl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "evaluation.hpp"
+#include "policy_stats.hpp"
+#include "run_log.hpp"
+
+namespace micarl {
+
+// ---------------------------------------------------------------------------------------------
+// Transitions and the targets of Eq. 4
+
+void Transitions::clear() {
+  state.clear(), action.clear(), next_state.clear(), next_action.clear(), reward.clear(), terminated.clear();
+}
+
+void Transitions::add(int s, int a, float r, int s_next, int a_next, bool term) {
+  state.push_back(s), action.push_back(a), reward.push_back(r);
+  next_state.push_back(s_next), next_action.push_back(a_next), terminated.push_back(term ? 1 : 0);
+}
+
+void compute_targets(const Transitions& t, const Eigen::Ref<const Eigen::MatrixXf>& q_old,
+                     const Eigen::Ref<const Eigen::MatrixXf>& delta, float gamma, float* targets) {
+  for (int k = 0; k < t.size(); ++k) {
+    // Eq. 4: T = r + gamma (1 - terminated) (Q_{i-1} + delta^{e-1})(s', a') - Q_{i-1}(s, a).
+    // A truncated episode is not terminated: its last transition still bootstraps.
+    const int sn = t.next_state[k], an = t.next_action[k];
+    const float bootstrap = t.terminated[k] ? 0.0f : gamma * (q_old(an, sn) + delta(an, sn));
+    targets[k] = t.reward[k] + bootstrap - q_old(t.action[k], t.state[k]);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The agent
+
+MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::uint64_t seed)
+    : settings_(settings),
+      env_id_(env_id),
+      rng_(seed),
+      action_rng_(rng_.split()),
+      init_rng_(rng_.split()),
+      shuffle_rng_(rng_.split()),
+      envs_(env_id, settings.envs, rng_),
+      network_(envs_.observation_size(), envs_.action_count(), settings.block_size, settings.activation),
+      returns_(settings.envs),
+      current_(settings.envs),
+      pending_(settings.envs) {
+  AdamSettings adam;
+  adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
+  adam_ = Adam(0, adam);
+}
+
+Rng MicaRL::split_rng() { return rng_.split(); }
+
+int MicaRL::sample(const float* sum_head, Rng& rng) const {
+  const int actions = network_.action_count();
+  const float eta = static_cast<float>(settings_.eta);
+  float top = eta * sum_head[0];
+  for (int a = 1; a < actions; ++a) top = std::max(top, eta * sum_head[a]);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 64, 1> w(actions);
+  for (int a = 0; a < actions; ++a) w[a] = std::exp(static_cast<double>(eta * sum_head[a] - top));
+  return rng.categorical(w, actions);  // pi_i(a|s) ∝ exp(eta * sum_{k<i} Q_k(s, a))  (Eq. 1)
+}
+
+void MicaRL::ensure_capacity(int columns) {
+  if (features_.cols() >= columns) return;
+  const Eigen::Index grown = std::max<Eigen::Index>(columns, features_.cols() + features_.cols() / 2);
+  features_.conservativeResize(Eigen::NoChange, grown);
+  sum_old_.conservativeResize(Eigen::NoChange, grown);
+}
+
+void MicaRL::complete_columns(int first, int count) {
+  auto columns = features_.middleCols(first, count);
+  network_.complete_features(columns);                               // phi_{i-1}(s)
+  auto logits = sum_old_.middleCols(first, count);
+  network_.sum_values(columns, logits);                              // sum_{k<i} Q_k(s, .)
+  if (!logits.allFinite()) throw Divergence("micarl: the sum head is not finite at a visited state");
+}
+
+void MicaRL::collect_transitions() {
+  const int copies = envs_.size(), samples = settings_.samples;
+  transitions_.clear();
+  // phi_{i-1} of every state of the iteration, one column each: the copies' current states
+  // first (episodes continue across iterations), then every s' as it is reached and every reset
+  // state. s' of one step is s of the next, so each state is computed once.
+  features_.resize(network_.feature_size(), samples + copies + std::max(64, samples / 8));
+  sum_old_.resize(network_.action_count(), features_.cols());
+  state_count_ = 0;
+  for (int k = 0; k < copies; ++k) {
+    envs_.observe(k, features_.col(k).data());
+    current_[k] = k;
+  }
+  complete_columns(0, copies);
+  state_count_ = copies;
+  if (!has_pending_) {  // the very first states: pi_1 is uniform (both heads are zero)
+    for (int k = 0; k < copies; ++k) pending_[k] = sample(sum_old_.col(k).data(), action_rng_);
+    has_pending_ = true;
+  }
+  // Otherwise the first action of each copy is the a' drawn at the end of the last iteration.
+
+  std::vector<Step> results(copies);
+  std::vector<int> ended;
+  for (int t = 0; t < samples;) {
+    // One step of every copy (the last round may use fewer, so that exactly NB_SAMP are taken).
+    const int active = std::min(copies, samples - t);
+    const int first = state_count_;
+    ensure_capacity(first + active);
+    for (int k = 0; k < active; ++k) {
+      results[k] = envs_.copy(k).step(pending_[k]);
+      envs_.observe(k, features_.col(first + k).data());  // s' (also when the episode ended)
+    }
+    complete_columns(first, active);  // one batched pass through the cascade for all copies
+    state_count_ += active;
+    ended.clear();
+    for (int k = 0; k < active; ++k) {
+      const int next = first + k;
+      const int a_next = sample(sum_old_.col(next).data(), action_rng_);  // a' ~ pi_i(.|s')
+      const Step& r = results[k];
+      transitions_.add(current_[k], pending_[k], static_cast<float>(r.reward), next, a_next, r.terminated);
+      returns_.add(k, r.reward, r.done());
+      if (r.done()) {
+        ended.push_back(k);
+      } else {
+        current_[k] = next;  // within an episode a' is the action executed next
+        pending_[k] = a_next;
+      }
+    }
+    t += active;
+    if (!ended.empty()) {  // a new episode starts; its first action is drawn at the reset state
+      const int first_reset = state_count_, count = static_cast<int>(ended.size());
+      ensure_capacity(first_reset + count);
+      for (int j = 0; j < count; ++j) {
+        envs_.reset(ended[j]);
+        envs_.observe(ended[j], features_.col(first_reset + j).data());
+        current_[ended[j]] = first_reset + j;
+      }
+      complete_columns(first_reset, count);
+      state_count_ += count;
+      for (int j = 0; j < count; ++j) pending_[ended[j]] = sample(sum_old_.col(first_reset + j).data(), action_rng_);
+    }
+  }
+  steps_ += samples;
+
+  // Q_{i-1} at every state, once for the whole iteration, and at each (s, a) and (s', a').
+  q_old_.resize(network_.action_count(), state_count_);
+  network_.q_values(features_.leftCols(state_count_), q_old_);
+  const int n = transitions_.size();
+  q_sa_.resize(n);
+  q_next_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    q_sa_[k] = q_old_(transitions_.action[k], transitions_.state[k]);
+    q_next_[k] = q_old_(transitions_.next_action[k], transitions_.next_state[k]);
+  }
+}
+
+void MicaRL::add_block() {
+  const int d = network_.feature_size(), n = settings_.block_size;
+  model_ = DeltaModel<float>(d, n, network_.action_count(), settings_.activation);
+  theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
+  grad_.setZero(theta_.size());
+
+  // PyTorch's default for nn.Linear(d, n): weights and bias uniform in ±1/sqrt(fan_in).
+  auto w = model_.block_weights_t(theta_.data());  // one column per unit
+  auto b = model_.block_bias(theta_.data());
+  const double bound = 1 / std::sqrt(static_cast<double>(d));
+  for (int j = 0; j < n; ++j)
+    for (int f = 0; f < d; ++f) w(f, j) = static_cast<float>(init_rng_.uniform(-bound, bound));
+  for (int j = 0; j < n; ++j) b[j] = static_cast<float>(init_rng_.uniform(-bound, bound));
+
+  // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
+  // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1.
+  const Eigen::MatrixXf u = features_.leftCols(state_count_).transpose() * w;  // (states x n)
+  for (int j = 0; j < n; ++j) {
+    const float top = u.col(j).cwiseAbs().maxCoeff();
+    const float scale = top > 0 ? 1.0f / (2.0f * top) : 1.0f;
+    w.col(j) *= scale;
+    const double mean = u.col(j).cast<double>().mean() * scale;
+    b[j] = static_cast<float>(-mean);
+  }
+}
+
+void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
+  constexpr int kChunk = 512;  // states per product (keeps the workspace small)
+  for (int first = 0; first < state_count_; first += kChunk) {
+    const int count = std::min(kChunk, state_count_ - first);
+    model_.values(theta_.data(), features_.middleCols(first, count), out.middleCols(first, count));
+  }
+}
+
+void MicaRL::targets(Eigen::VectorXf& out) {
+  delta_.resize(network_.action_count(), state_count_);
+  delta_values(delta_);
+  out.resize(transitions_.size());
+  compute_targets(transitions_, q_old_, delta_, static_cast<float>(settings_.gamma), out.data());
+}
+
+double MicaRL::fit_delta() {
+  const int count = transitions_.size(), batch = settings_.batch;
+  const int batches = count / batch;  // the last incomplete minibatch is dropped
+  order_.resize(count);
+  std::iota(order_.begin(), order_.end(), 0);
+  batch_x_.resize(model_.old_features(), batch);
+  batch_actions_.resize(batch);
+  batch_targets_.resize(batch);
+  targets_.resize(count);
+  delta_.resize(network_.action_count(), state_count_);
+  double last_loss = 0;
+  for (int epoch = 1; epoch <= settings_.epochs; ++epoch) {
+    // Alg. 1, targets (Eq. 4) for every transition with delta^{e-1} (delta^0 = 0).
+    if (epoch == 1)
+      delta_.setZero();
+    else
+      delta_values(delta_);
+    compute_targets(transitions_, q_old_, delta_, static_cast<float>(settings_.gamma), targets_.data());
+
+    // Alg. 1, "obtain delta^e by SGD": one pass of Adam over shuffled minibatches (Eq. 5),
+    // a fresh Adam state every epoch.
+    adam_.resize(theta_.size());
+    for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
+    double total = 0;
+    for (int m = 0; m < batches; ++m) {
+      for (int j = 0; j < batch; ++j) {
+        const int t = order_[m * batch + j];
+        batch_x_.col(j) = features_.col(transitions_.state[t]);  // old features: computed once
+        batch_actions_[j] = transitions_.action[t];
+        batch_targets_[j] = targets_[t];
+      }
+      total += model_.loss_and_gradient(theta_.data(), batch_x_, batch_actions_.data(), batch_targets_.data(), grad_.data());
+      adam_.step(theta_, grad_);
+    }
+    last_loss = batches ? total / batches : 0;
+    if (!std::isfinite(last_loss))
+      throw Divergence("micarl: the loss is not finite at iteration " + std::to_string(iteration_ + 1) +
+                       ", epoch " + std::to_string(epoch));
+  }
+  return last_loss;
+}
+
+void MicaRL::merge() {
+  const int d = model_.old_features(), n = model_.block_size(), actions = model_.actions();
+  // The trained block joins the cascade, frozen from now on.
+  network_.add_block(model_.block_weights_t(theta_.data()), model_.block_bias(theta_.data()));
+  // delta_i = W_delta phi_i(s) + b_delta with W_delta = [W_do, W_dn] over phi_i = [phi_{i-1}; h_i].
+  Eigen::MatrixXf delta_weights(actions, d + n);
+  delta_weights.leftCols(d) = model_.delta_old_t(theta_.data()).transpose();
+  delta_weights.rightCols(n) = model_.delta_new(theta_.data());
+  // Alg. 1: Q_i = Q_{i-1} + delta^E; Eq. 2: the sum head adds Q_i.
+  network_.merge(delta_weights, model_.delta_bias(theta_.data()));
+  if (!network_.heads_finite())
+    throw Divergence("micarl: the heads are not finite after iteration " + std::to_string(iteration_ + 1));
+  ++iteration_;
+}
+
+IterationResult MicaRL::iterate() {
+  IterationResult out;
+  collect_transitions();
+  out.reward = returns_.mean();  // pi_i's rollouts, before the update
+  add_block();
+  out.loss = fit_delta();
+  // delta^E at every state, for the statistics of the new policy below.
+  delta_.resize(network_.action_count(), state_count_);
+  delta_values(delta_);
+  merge();
+
+  // pi_{i+1} ∝ pi_i exp(eta Q_i) with Q_i = Q_{i-1} + delta^E, over the iteration's states s.
+  const int count = transitions_.size(), actions = network_.action_count();
+  const float eta = static_cast<float>(settings_.eta);
+  Eigen::MatrixXf logits_old(actions, count), logits_new(actions, count);
+  for (int k = 0; k < count; ++k) {
+    const int s = transitions_.state[k];
+    logits_old.col(k) = eta * sum_old_.col(s);
+    logits_new.col(k) = eta * (sum_old_.col(s) + q_old_.col(s) + delta_.col(s));
+  }
+  Eigen::MatrixXf log_old(actions, count), log_new(actions, count);
+  log_softmax_columns(logits_old, log_old);
+  log_softmax_columns(logits_new, log_new);
+  out.entropy = mean_normalized_entropy(log_new);
+  out.kl = mean_kl(log_new, log_old);
+  out.steps = steps_;
+  out.hidden = network_.hidden_units();
+  return out;
+}
+
+void MicaRL::log_policy(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::Ref<Eigen::MatrixXf> out) const {
+  Eigen::MatrixXf phi(network_.feature_size(), observations.cols());
+  network_.features(observations, phi);
+  Eigen::MatrixXf logits(network_.action_count(), observations.cols());
+  network_.sum_values(phi, logits);
+  logits *= static_cast<float>(settings_.eta);
+  log_softmax_columns(logits, out);
+}
+
+void MicaRL::act(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions, Rng& rng) const {
+  Eigen::MatrixXf phi(network_.feature_size(), observations.cols());
+  network_.features(observations, phi);
+  Eigen::MatrixXf logits(network_.action_count(), observations.cols());
+  network_.sum_values(phi, logits);
+  for (Eigen::Index j = 0; j < observations.cols(); ++j) actions[j] = sample(logits.col(j).data(), rng);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The `train --algo micarl` command
+
+namespace {
+
+void add_micarl_options(po::options_description& o) {
+  const MicaRLSettings d;
+  o.add_options()
+      ("n", po::value<int>()->default_value(d.block_size), "hidden units added per iteration")
+      ("eta", po::value<double>()->default_value(d.eta, "0.1"), "inverse temperature: pi ∝ exp(eta * sum of past Q)")
+      ("epochs", po::value<int>()->default_value(d.epochs), "E, fitted-Q epochs per iteration")
+      ("iterations", po::value<int>()->default_value(d.iterations), "NB_ITER, policy iterations")
+      ("samples", po::value<int>()->default_value(d.samples), "NB_SAMP, transitions collected per iteration")
+      ("batch", po::value<int>()->default_value(d.batch), "minibatch size")
+      ("lr", po::value<double>()->default_value(d.lr, "0.001"), "Adam learning rate")
+      ("gamma", po::value<double>()->default_value(d.gamma, "0.99"), "discount")
+      ("activation", po::value<std::string>()->default_value("tanh"), "activation of the hidden units: tanh|relu")
+      ("envs", po::value<int>()->default_value(d.envs),
+       "environment copies stepped together during collection (1: one environment, as the authors)");
+}
+
+void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
+  const MicaRLSettings s = micarl_settings(vm);
+  MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
+  Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
+  RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet);
+  for (int i = 1; i <= s.iterations; ++i) {
+    const IterationResult r = agent.iterate();
+    RunRow row;
+    row.iteration = i;
+    row.steps = r.steps;
+    row.reward = r.reward;
+    // pi_{i+1} on fresh episodes of a separate environment, sampling from the policy.
+    row.eval_reward = evaluate_policy(spec.env_id, spec.eval_episodes, eval_rng,
+                                      [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions) {
+                                        agent.act(obs, actions, eval_rng);
+                                      });
+    row.loss = r.loss;
+    row.entropy = r.entropy;
+    row.kl = r.kl;
+    row.hidden = r.hidden;
+    log.add(row);
+  }
+  log.finish();
+}
+
+}  // namespace
+
+MicaRLSettings micarl_settings(const po::variables_map& vm) {
+  for (const char* name : {"n", "epochs", "iterations", "samples", "batch", "envs"}) require_positive<int>(vm, name);
+  for (const char* name : {"eta", "lr"}) require_positive<double>(vm, name);
+  MicaRLSettings s;
+  s.block_size = vm["n"].as<int>();
+  s.eta = vm["eta"].as<double>();
+  s.epochs = vm["epochs"].as<int>();
+  s.iterations = vm["iterations"].as<int>();
+  s.samples = vm["samples"].as<int>();
+  s.batch = vm["batch"].as<int>();
+  s.lr = vm["lr"].as<double>();
+  s.gamma = vm["gamma"].as<double>();
+  s.envs = vm["envs"].as<int>();
+  if (!(s.gamma >= 0 && s.gamma <= 1)) throw ConfigError("--gamma must be in [0, 1] (got " + std::to_string(s.gamma) + ")");
+  if (s.batch > s.samples) throw ConfigError("--batch must not exceed --samples");
+  if (s.envs > s.samples) throw ConfigError("--envs must not exceed --samples");
+  try {
+    s.activation = parse_activation(vm["activation"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--activation: ") + e.what());
+  }
+  return s;
+}
+
+Algorithm micarl_algorithm() {
+  return {"micarl", "the paper's algorithm (Alg. 1): cascade network, Boltzmann policy over the sum of past Q",
+          add_micarl_options, run_micarl};
+}
+
+}  // namespace micarl
