@@ -4,10 +4,12 @@ namespace micarl {
 
 // Each algorithm file provides one factory; the list below is the whole registry.
 Algorithm micarl_algorithm();  // src/micarl.cpp
+Algorithm dqn_algorithm();  // src/dqn.cpp
 
 const std::vector<Algorithm>& algorithms() {
   static const std::vector<Algorithm> all = {
       micarl_algorithm(),
+      dqn_algorithm(),
   };
   return all;
 }

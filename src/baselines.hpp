@@ -1,0 +1,101 @@
+// What the two rlberry baselines (DQN, A2C) share: hidden-layer lists, the optimizer choice,
+// their common options, and the training loop that evaluates and writes one row per window.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "adam.hpp"
+#include "algorithms.hpp"
+#include "evaluation.hpp"
+#include "rmsprop.hpp"
+#include "run_log.hpp"
+
+namespace micarl {
+
+// "64,64" -> {64, 64}; "" -> {} (no hidden layer). ConfigError naming --option on anything else
+// (non-numbers, zero or negative sizes).
+std::vector<int> parse_layer_sizes(const std::string& text, const std::string& option);
+
+// RMSprop (the authors' choice) or Adam, both with PyTorch's formulas, on one flat vector.
+struct OptimizerSettings {
+  std::string kind = "rmsprop";  // rmsprop | adam
+  double lr = 7e-4;
+  double alpha = 0.99;   // RMSprop smoothing
+  double eps = 1e-8;     // both
+  double beta1 = 0.9, beta2 = 0.999;  // Adam
+};
+
+class Optimizer {
+ public:
+  Optimizer() = default;
+  Optimizer(Eigen::Index size, const OptimizerSettings& s)
+      : adam_(s.kind == "adam"),
+        rmsprop_(adam_ ? 0 : size, RMSpropSettings{s.lr, s.alpha, s.eps}),
+        adam_state_(adam_ ? size : 0, AdamSettings{s.lr, s.beta1, s.beta2, s.eps}) {}
+  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
+    if (adam_)
+      adam_state_.step(params, grad);
+    else
+      rmsprop_.step(params, grad);
+  }
+
+ private:
+  bool adam_ = false;
+  RMSprop rmsprop_;
+  Adam adam_state_;
+};
+
+// How a baseline run is cut into rows and evaluated.
+struct BaselineSchedule {
+  long steps = 1'000'000;      // environment steps in all
+  long row_steps = 10'000;     // one results row per this many steps
+  long eval_interval = 1'000;  // one evaluation (--eval-episodes fresh episodes) per this many steps
+};
+
+// --steps, --row-steps, --eval-interval and the optimizer's options, with the authors' defaults.
+void add_schedule_options(po::options_description& o);
+void add_optimizer_options(po::options_description& o);
+BaselineSchedule read_schedule(const po::variables_map& vm);
+OptimizerSettings read_optimizer(const po::variables_map& vm);
+
+// The loop both baselines run: step the agent, evaluate every eval_interval steps, write a row
+// every row_steps steps. `Agent` provides
+//   void step();                                     one environment step and its updates
+//   void act_for_evaluation(observations, actions);  the evaluation policy on a batch
+//   Rng& evaluation_rng();                           resets of the evaluation episodes
+//   RunRow take_window();                            loss/entropy/kl of the window, then resets them
+//   double training_reward() const;  long hidden_units() const;
+template <class Agent>
+void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec& spec) {
+  const std::string label = spec.algo + " " + spec.env_id + " seed " + std::to_string(spec.seed);
+  RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet);
+  double eval_sum = 0;
+  int evaluations = 0;
+  for (long t = 1; t <= schedule.steps; ++t) {
+    agent.step();
+    if (spec.eval_episodes > 0 && t % schedule.eval_interval == 0) {
+      eval_sum += evaluate_policy(spec.env_id, spec.eval_episodes, agent.evaluation_rng(),
+                                  [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions) {
+                                    agent.act_for_evaluation(obs, actions);
+                                  });
+      ++evaluations;
+    }
+    if (t % schedule.row_steps == 0) {
+      RunRow row = agent.take_window();
+      row.iteration = t / schedule.row_steps;
+      row.steps = t;
+      row.reward = agent.training_reward();
+      row.eval_reward = evaluations ? eval_sum / evaluations : kNotApplicable;
+      row.hidden = agent.hidden_units();
+      log.add(row);
+      eval_sum = 0;
+      evaluations = 0;
+    }
+  }
+  log.finish();
+}
+
+}  // namespace micarl
