@@ -5,11 +5,13 @@ namespace micarl {
 // Each algorithm file provides one factory; the list below is the whole registry.
 Algorithm micarl_algorithm();  // src/micarl.cpp
 Algorithm dqn_algorithm();  // src/dqn.cpp
+Algorithm a2c_algorithm();  // src/a2c.cpp
 
 const std::vector<Algorithm>& algorithms() {
   static const std::vector<Algorithm> all = {
       micarl_algorithm(),
       dqn_algorithm(),
+      a2c_algorithm(),
   };
   return all;
 }
