@@ -1,4 +1,8 @@
 // CartPole-v1, as in Gymnasium's classic_control/cartpole.py (Euler integrator).
+//
+// Gymnasium computes the step with np.cos, np.sin and np.square(x) (= x*x, written so here), in
+// the order kept below. Replayed against its reference file, every step agrees to 4.4e-16; the
+// remaining last-bit differences come from NumPy's cos/sin, see README.md.
 #pragma once
 #include <cmath>
 
