@@ -5,5 +5,6 @@
 
 int main() {
   micarl::bench::environments();
+  micarl::bench::baselines();
   return 0;
 }
