@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "micarl_kernels.hpp"
+
 namespace micarl {
 
 Activation parse_activation(const std::string& name) {
@@ -37,6 +39,20 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features) co
 void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, int first_block) const {
   const Eigen::Index m = features.cols();
   if (features.rows() < feature_size()) throw std::invalid_argument("complete_features: too few rows");
+  if (m < kSmallBatch) {
+    // A few states (one environment, evaluation episodes): dot products on the columns in place.
+    const float* columns[kSmallBatch];
+    for (Eigen::Index c = 0; c < m; ++c) columns[c] = features.col(c).data();
+    for (int k = first_block; k < blocks(); ++k) {
+      const int d = block_input_size(k);
+      kernels::dot_products<float>(d, static_cast<int>(m), columns, block_size_, block_weights_t_[k].data(), d,
+                                   features.data() + d, features.outerStride(), 1);
+      auto h = features.middleRows(d, block_size_);
+      h.colwise() += block_bias_[k];
+      activate(activation_, h);
+    }
+    return;
+  }
   scratch_.resize(m, block_size_);
   for (int k = first_block; k < blocks(); ++k) {
     const int d = block_input_size(k);

@@ -67,6 +67,10 @@ class CascadeQNetwork {
   // True when every weight and bias of both heads is finite.
   bool heads_finite() const;
 
+  // Batches of fewer states than this go through micarl_kernels.hpp's dot products, larger ones
+  // through Eigen's matrix product (each is the faster one there).
+  static constexpr int kSmallBatch = 16;
+
   // The activation in place (pre-activation in, output out).
   static void activate(Activation a, Eigen::Ref<Eigen::MatrixXf> u);
 

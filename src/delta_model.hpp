@@ -9,15 +9,18 @@
 //   [ F (d x (n+A)) | b_b (n) | W_dn (A x n) | b_d (A) ],  column-major,
 // where F = [W_b; W_do]^T fuses the block's weights and the delta head's old-feature weights:
 // one column per new unit, then one column per action. A minibatch is then one product
-// X^T F forward and one product X G for the weight gradient (X: the d x B old features).
+// X^T F forward and one product X G for the weight gradient (X: the d x B old features), by the
+// kernels of micarl_kernels.hpp on the states' columns in place (narrow F) or by Eigen.
 //
 // A template so that the tests can check the analytic gradient in double precision.
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
 #include <type_traits>
+#include <vector>
 
 #include "cascade_q_network.hpp"
+#include "micarl_kernels.hpp"
 
 namespace micarl {
 
@@ -51,36 +54,44 @@ class DeltaModel {
   void values(const Scalar* theta, const Eigen::Ref<const Matrix>& x, Eigen::Ref<Matrix> out, Matrix* hidden = nullptr) {
     const Eigen::Index m = x.cols();
     z_.resize(m, n_ + a_);
-    z_.noalias() = x.transpose() * fused(theta);                       // (m x (n+A))
-    auto h = z_.leftCols(n_);
-    h.rowwise() += block_bias(theta).transpose();
-    activate(h);                                                       // h_i(s), states on rows
-    auto dz = z_.rightCols(a_);
-    dz.noalias() += h * delta_new(theta).transpose();
-    dz.rowwise() += delta_bias(theta).transpose();
-    out = dz.transpose();
-    if (hidden) *hidden = h.transpose();
+    if (narrow()) {
+      columns_.resize(m);
+      for (Eigen::Index c = 0; c < m; ++c) columns_[c] = x.data() + c * x.outerStride();
+      kernels::dot_products<Scalar>(d_, static_cast<int>(m), columns_.data(), n_ + a_, theta, d_, z_.data(), 1, m, true);
+    } else {
+      zt_.resize(n_ + a_, m);
+      zt_.noalias() = fused(theta).transpose() * x;
+      z_ = zt_.transpose();
+    }
+    forward_heads(theta);
+    out = z_.rightCols(a_).transpose();
+    if (hidden) *hidden = z_.leftCols(n_).transpose();
   }
 
   // Eq. 5 on a minibatch: mean_j (delta(s_j, a_j) - T_j)^2, and its gradient with respect to
-  // every trainable parameter into grad (same layout as theta). X is d x B.
-  Scalar loss_and_gradient(const Scalar* theta, const Eigen::Ref<const Matrix>& x, const int* actions,
+  // every trainable parameter into grad (same layout as theta). The states' old features are
+  // the columns x[0..b) (d values each).
+  Scalar loss_and_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                            const Scalar* targets, Scalar* grad) {
-    const Eigen::Index b = x.cols();
     // Forward: one product X^T F gives the block's pre-activations and W_do phi_{i-1}.
     z_.resize(b, n_ + a_);
-    z_.noalias() = x.transpose() * fused(theta);
+    if (narrow()) {
+      kernels::dot_products<Scalar>(d_, b, x, n_ + a_, theta, d_, z_.data(), 1, b, true);
+    } else {
+      x_.resize(d_, b);
+      for (int j = 0; j < b; ++j) x_.col(j) = Eigen::Map<const Vector>(x[j], d_);
+      zt_.resize(n_ + a_, b);
+      zt_.noalias() = fused(theta).transpose() * x_;
+      z_ = zt_.transpose();
+    }
+    forward_heads(theta);
     auto h = z_.leftCols(n_);
-    h.rowwise() += block_bias(theta).transpose();
-    activate(h);
-    auto dz = z_.rightCols(a_);
-    dz.noalias() += h * delta_new(theta).transpose();
-    dz.rowwise() += delta_bias(theta).transpose();                     // delta(s_j, .) on row j
+    auto dz = z_.rightCols(a_);                                        // delta(s_j, .) on row j
     // Residuals; dL/ddelta(s_j, a_j) = 2 (delta - T) / B, zero for the other actions.
     g_.setZero(b, n_ + a_);
     auto gd = g_.rightCols(a_);
     Scalar loss = 0;
-    for (Eigen::Index j = 0; j < b; ++j) {
+    for (int j = 0; j < b; ++j) {
       const Scalar r = dz(j, actions[j]) - targets[j];
       loss += r * r;
       gd(j, actions[j]) = 2 * r / Scalar(b);
@@ -98,9 +109,25 @@ class DeltaModel {
       gu.array() *= (h.array() > Scalar(0)).template cast<Scalar>();
     block_bias(grad) = gu.colwise().sum().transpose();
     // One product X G for the weights of F = [W_b; W_do]^T.
-    fused(grad).noalias() = x * g_;
+    if (narrow())
+      kernels::outer_products<Scalar>(d_, b, x, n_ + a_, g_.data(), b, grad, d_);
+    else
+      fused(grad).noalias() = x_ * g_;
     return loss;
   }
+
+  // The same for the columns of a matrix (d x B).
+  Scalar loss_and_gradient(const Scalar* theta, const Eigen::Ref<const Matrix>& x, const int* actions,
+                           const Scalar* targets, Scalar* grad) {
+    columns_.resize(x.cols());
+    for (Eigen::Index c = 0; c < x.cols(); ++c) columns_[c] = x.data() + c * x.outerStride();
+    return loss_and_gradient(theta, columns_.data(), static_cast<int>(x.cols()), actions, targets, grad);
+  }
+
+  // Below this many trainable columns (n + A) the products use the kernels of
+  // micarl_kernels.hpp; above, Eigen's general product (which is then the faster one).
+  static constexpr int kNarrow = 24;
+  bool narrow() const { return n_ + a_ < kNarrow; }
 
  private:
   template <class P> using Mat = std::conditional_t<std::is_const_v<P>, const Matrix, Matrix>;
@@ -108,6 +135,17 @@ class DeltaModel {
   Eigen::Index off_bb() const { return Eigen::Index(d_) * (n_ + a_); }
   Eigen::Index off_wdn() const { return off_bb() + n_; }
   Eigen::Index off_bd() const { return off_wdn() + Eigen::Index(a_) * n_; }
+
+  // From z_ = X^T F (m x (n+A)): z_'s first n columns become h_i = act(. + b_b), its last A
+  // columns delta = . + h_i W_dn^T + b_d.
+  void forward_heads(const Scalar* theta) {
+    auto h = z_.leftCols(n_);
+    h.rowwise() += block_bias(theta).transpose();
+    activate(h);                                                       // h_i(s), states on rows
+    auto dz = z_.rightCols(a_);
+    dz.noalias() += h * delta_new(theta).transpose();
+    dz.rowwise() += delta_bias(theta).transpose();
+  }
 
   template <class Block>
   void activate(Block&& u) const {
@@ -119,7 +157,8 @@ class DeltaModel {
 
   int d_ = 0, n_ = 0, a_ = 0;
   Activation activation_ = Activation::tanh;
-  Matrix z_, g_;  // workspaces: (B x (n+A)) pre-activations / outputs, gradients
+  Matrix z_, zt_, g_, x_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
+  std::vector<const Scalar*> columns_;
 };
 
 }  // namespace micarl

@@ -50,7 +50,7 @@ MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::u
       pending_(settings.envs) {
   AdamSettings adam;
   adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
-  adam_ = Adam(0, adam);
+  adam_ = OnePassAdam(adam);
 }
 
 Rng MicaRL::split_rng() { return rng_.split(); }
@@ -66,15 +66,21 @@ int MicaRL::sample(const float* sum_head, Rng& rng) const {
 }
 
 void MicaRL::ensure_capacity(int columns) {
-  if (features_.cols() >= columns) return;
-  const Eigen::Index grown = std::max<Eigen::Index>(columns, features_.cols() + features_.cols() / 2);
-  features_.conservativeResize(Eigen::NoChange, grown);
+  if (columns <= store_cols_) return;
+  const Eigen::Index grown = std::max<Eigen::Index>(columns, store_cols_ + store_cols_ / 2);
+  if (store_rows_ * grown > store_.size()) {
+    Eigen::VectorXf bigger(store_rows_ * grown);
+    bigger.head(store_rows_ * state_count_) = store_.head(store_rows_ * state_count_);
+    store_.swap(bigger);
+  }
+  store_cols_ = grown;
   sum_old_.conservativeResize(Eigen::NoChange, grown);
 }
 
 void MicaRL::complete_columns(int first, int count) {
-  auto columns = features_.middleCols(first, count);
+  auto columns = features().middleCols(first, count);
   network_.complete_features(columns);                               // phi_{i-1}(s)
+  columns.bottomRows(store_rows_ - network_.feature_size()).setZero();  // the padding rows
   auto logits = sum_old_.middleCols(first, count);
   network_.sum_values(columns, logits);                              // sum_{k<i} Q_k(s, .)
   if (!logits.allFinite()) throw Divergence("micarl: the sum head is not finite at a visited state");
@@ -86,11 +92,19 @@ void MicaRL::collect_transitions() {
   // phi_{i-1} of every state of the iteration, one column each: the copies' current states
   // first (episodes continue across iterations), then every s' as it is reached and every reset
   // state. s' of one step is s of the next, so each state is computed once.
-  features_.resize(network_.feature_size(), samples + copies + std::max(64, samples / 8));
-  sum_old_.resize(network_.action_count(), features_.cols());
+  constexpr int kPad = 16;
+  store_rows_ = (network_.feature_size() + kPad - 1) / kPad * kPad;
+  store_cols_ = samples + copies + std::max(64, samples / 8);
+  if (store_rows_ * store_cols_ > store_.size()) {
+    // Room for the last iteration's features from the start (pages are only touched as used).
+    const Eigen::Index final_rows =
+        (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kPad - 1) / kPad * kPad;
+    store_.resize(std::max(store_rows_, final_rows) * store_cols_);
+  }
+  sum_old_.resize(network_.action_count(), store_cols_);
   state_count_ = 0;
   for (int k = 0; k < copies; ++k) {
-    envs_.observe(k, features_.col(k).data());
+    envs_.observe(k, features().col(k).data());
     current_[k] = k;
   }
   complete_columns(0, copies);
@@ -110,7 +124,7 @@ void MicaRL::collect_transitions() {
     ensure_capacity(first + active);
     for (int k = 0; k < active; ++k) {
       results[k] = envs_.copy(k).step(pending_[k]);
-      envs_.observe(k, features_.col(first + k).data());  // s' (also when the episode ended)
+      envs_.observe(k, features().col(first + k).data());  // s' (also when the episode ended)
     }
     complete_columns(first, active);  // one batched pass through the cascade for all copies
     state_count_ += active;
@@ -134,7 +148,7 @@ void MicaRL::collect_transitions() {
       ensure_capacity(first_reset + count);
       for (int j = 0; j < count; ++j) {
         envs_.reset(ended[j]);
-        envs_.observe(ended[j], features_.col(first_reset + j).data());
+        envs_.observe(ended[j], features().col(first_reset + j).data());
         current_[ended[j]] = first_reset + j;
       }
       complete_columns(first_reset, count);
@@ -146,7 +160,7 @@ void MicaRL::collect_transitions() {
 
   // Q_{i-1} at every state, once for the whole iteration, and at each (s, a) and (s', a').
   q_old_.resize(network_.action_count(), state_count_);
-  network_.q_values(features_.leftCols(state_count_), q_old_);
+  network_.q_values(state_features(), q_old_);
   const int n = transitions_.size();
   q_sa_.resize(n);
   q_next_.resize(n);
@@ -157,8 +171,10 @@ void MicaRL::collect_transitions() {
 }
 
 void MicaRL::add_block() {
+  // The trainable part reads the store's rows (the padding rows are zero and their weights stay
+  // zero: their gradient is zero).
   const int d = network_.feature_size(), n = settings_.block_size;
-  model_ = DeltaModel<float>(d, n, network_.action_count(), settings_.activation);
+  model_ = DeltaModel<float>(static_cast<int>(store_rows_), n, network_.action_count(), settings_.activation);
   theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
   grad_.setZero(theta_.size());
 
@@ -172,7 +188,7 @@ void MicaRL::add_block() {
 
   // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
   // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1.
-  const Eigen::MatrixXf u = features_.leftCols(state_count_).transpose() * w;  // (states x n)
+  const Eigen::MatrixXf u = state_features().transpose() * w;  // (states x n)
   for (int j = 0; j < n; ++j) {
     const float top = u.col(j).cwiseAbs().maxCoeff();
     const float scale = top > 0 ? 1.0f / (2.0f * top) : 1.0f;
@@ -186,7 +202,7 @@ void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
   constexpr int kChunk = 512;  // states per product (keeps the workspace small)
   for (int first = 0; first < state_count_; first += kChunk) {
     const int count = std::min(kChunk, state_count_ - first);
-    model_.values(theta_.data(), features_.middleCols(first, count), out.middleCols(first, count));
+    model_.values(theta_.data(), state_features().middleCols(first, count), out.middleCols(first, count));
   }
 }
 
@@ -202,7 +218,7 @@ double MicaRL::fit_delta() {
   const int batches = count / batch;  // the last incomplete minibatch is dropped
   order_.resize(count);
   std::iota(order_.begin(), order_.end(), 0);
-  batch_x_.resize(model_.old_features(), batch);
+  batch_columns_.resize(batch);
   batch_actions_.resize(batch);
   batch_targets_.resize(batch);
   targets_.resize(count);
@@ -218,18 +234,19 @@ double MicaRL::fit_delta() {
 
     // Alg. 1, "obtain delta^e by SGD": one pass of Adam over shuffled minibatches (Eq. 5),
     // a fresh Adam state every epoch.
-    adam_.resize(theta_.size());
+    adam_.reset(theta_.size());
     for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
     double total = 0;
     for (int m = 0; m < batches; ++m) {
       for (int j = 0; j < batch; ++j) {
         const int t = order_[m * batch + j];
-        batch_x_.col(j) = features_.col(transitions_.state[t]);  // old features: computed once
+        batch_columns_[j] = store_.data() + transitions_.state[t] * store_rows_;  // old features: computed once
         batch_actions_[j] = transitions_.action[t];
         batch_targets_[j] = targets_[t];
       }
-      total += model_.loss_and_gradient(theta_.data(), batch_x_, batch_actions_.data(), batch_targets_.data(), grad_.data());
-      adam_.step(theta_, grad_);
+      total += model_.loss_and_gradient(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
+                                        batch_targets_.data(), grad_.data());
+      adam_.step(theta_.data(), grad_.data());
     }
     last_loss = batches ? total / batches : 0;
     if (!std::isfinite(last_loss))
@@ -240,12 +257,12 @@ double MicaRL::fit_delta() {
 }
 
 void MicaRL::merge() {
-  const int d = model_.old_features(), n = model_.block_size(), actions = model_.actions();
-  // The trained block joins the cascade, frozen from now on.
-  network_.add_block(model_.block_weights_t(theta_.data()), model_.block_bias(theta_.data()));
+  const int d = network_.feature_size(), n = model_.block_size(), actions = model_.actions();
+  // The trained block joins the cascade, frozen from now on (without the store's padding rows).
+  network_.add_block(model_.block_weights_t(theta_.data()).topRows(d), model_.block_bias(theta_.data()));
   // delta_i = W_delta phi_i(s) + b_delta with W_delta = [W_do, W_dn] over phi_i = [phi_{i-1}; h_i].
   Eigen::MatrixXf delta_weights(actions, d + n);
-  delta_weights.leftCols(d) = model_.delta_old_t(theta_.data()).transpose();
+  delta_weights.leftCols(d) = model_.delta_old_t(theta_.data()).topRows(d).transpose();
   delta_weights.rightCols(n) = model_.delta_new(theta_.data());
   // Alg. 1: Q_i = Q_{i-1} + delta^E; Eq. 2: the sum head adds Q_i.
   network_.merge(delta_weights, model_.delta_bias(theta_.data()));

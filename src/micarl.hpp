@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "adam.hpp"
+#include "micarl_adam.hpp"
 #include "algorithms.hpp"
 #include "cascade_q_network.hpp"
 #include "delta_model.hpp"
@@ -91,11 +91,12 @@ class MicaRL {
   // A new random stream from the run's seed, independent of the training streams (evaluation).
   Rng split_rng();
 
-  // The current iteration's data: transitions, phi_{i-1} of its states (feature_size x
-  // state_count(), before add_block's features), Q_{i-1} at those states (A x state_count()).
+  // The current iteration's data: transitions, phi_{i-1} of its states (one column per state,
+  // feature_size rows then zero rows up to a multiple of 16: the store's layout, so that the
+  // training kernels run on whole SIMD packets), Q_{i-1} at those states (A x state_count()).
   const Transitions& transitions() const { return transitions_; }
   int state_count() const { return state_count_; }
-  Eigen::Ref<const Eigen::MatrixXf> state_features() const { return features_.leftCols(state_count_); }
+  Eigen::Map<const Eigen::MatrixXf> state_features() const { return {store_.data(), store_rows_, state_count_}; }
   Eigen::Ref<const Eigen::MatrixXf> old_q_values() const { return q_old_.leftCols(state_count_); }
 
   // The trainable parameters of the current iteration (DeltaModel layout).
@@ -116,6 +117,7 @@ class MicaRL {
   // phi_{i-1} and the sum head of the states in columns [first, first+count), freshly observed.
   void complete_columns(int first, int count);
   void ensure_capacity(int columns);
+  Eigen::Map<Eigen::MatrixXf> features() { return {store_.data(), store_rows_, store_cols_}; }
 
   MicaRLSettings settings_;
   std::string env_id_;
@@ -133,7 +135,11 @@ class MicaRL {
   // This iteration's data.
   Transitions transitions_;
   int state_count_ = 0;
-  Eigen::MatrixXf features_;  // phi_{i-1}, one column per state (capacity columns)
+  // phi_{i-1}, one column per state: store_rows_ x store_cols_ (capacity) in a buffer kept from
+  // one iteration to the next (fresh pages for 10^4 x 10^3 floats each iteration cost as much
+  // as the products that read them).
+  Eigen::VectorXf store_;
+  Eigen::Index store_rows_ = 0, store_cols_ = 0;
   Eigen::MatrixXf sum_old_;   // sum head (pi_i's logits / eta) at every state
   Eigen::MatrixXf q_old_;     // Q_{i-1} at every state
   Eigen::MatrixXf delta_;     // delta at every state (refreshed for each epoch's targets)
@@ -142,9 +148,9 @@ class MicaRL {
   // Training.
   DeltaModel<float> model_;
   Eigen::VectorXf theta_, grad_, targets_;
-  Adam adam_;
+  OnePassAdam adam_;
   std::vector<int> order_, batch_actions_;
-  Eigen::MatrixXf batch_x_;
+  std::vector<const float*> batch_columns_;
   Eigen::VectorXf batch_targets_;
   Eigen::MatrixXf chunk_out_;
 };

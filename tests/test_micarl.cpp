@@ -8,6 +8,8 @@
 #include "cascade_q_network.hpp"
 #include "delta_model.hpp"
 #include "micarl.hpp"
+#include "micarl_adam.hpp"
+#include "micarl_kernels.hpp"
 #include "policy_stats.hpp"
 #include "run_log.hpp"
 
@@ -135,10 +137,16 @@ TEST_CASE("an iteration leaves every old weight and every old feature bit for bi
 }
 
 TEST_CASE("the analytic gradients of the new block and the delta head match central finite differences") {
+  // Narrow (kernels of micarl_kernels.hpp, with a tail after the last SIMD packet) and wide
+  // (Eigen's products) trainable parts, both activations.
+  struct Shape { int d, n, actions, batch; };
+  for (const Shape shape : {Shape{37, 4, 3, 6}, Shape{21, 22, 3, 7}})
   for (Activation act : {Activation::tanh, Activation::relu}) {
     CAPTURE(activation_name(act));
-    const int d = 7, n = 4, actions = 3, batch = 6;
+    CAPTURE(shape.n);
+    const int d = shape.d, n = shape.n, actions = shape.actions, batch = shape.batch;
     DeltaModel<double> model(d, n, actions, act);
+    CHECK(model.narrow() == (n + actions < DeltaModel<double>::kNarrow));
     Rng rng(21);
     Eigen::VectorXd theta(model.parameter_count());
     for (auto& v : theta) v = rng.uniform(-0.8, 0.8);  // a non-zero delta head: the block gets a gradient
@@ -175,6 +183,63 @@ TEST_CASE("the analytic gradients of the new block and the delta head match cent
     const float loss_f = model_f.loss_and_gradient(theta_f.data(), x_f, a.data(), t_f.data(), grad_f.data());
     CHECK(std::abs(loss_f - loss_d) < 1e-5 * (1 + loss_d));
     CHECK((grad_f.cast<double>() - grad).cwiseAbs().maxCoeff() < 1e-5 * (1 + grad.cwiseAbs().maxCoeff()));
+    // delta(s, .) from values() is the forward pass of the loss.
+    Eigen::MatrixXd delta(actions, batch);
+    model.values(theta.data(), x, delta);
+    double direct = 0;
+    for (int j = 0; j < batch; ++j) direct += (delta(a[j], j) - t[j]) * (delta(a[j], j) - t[j]) / batch;
+    CHECK(direct == doctest::Approx(loss_d).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("the training kernels compute the products they stand for") {
+  Rng rng(31);
+  for (int length : {1, 15, 16, 37, 160}) {
+    CAPTURE(length);
+    const int nx = 11, nw = 13;
+    Eigen::MatrixXf x(length, nx), w(length, nw), g(nx, nw);
+    for (auto* m : {&x, &w, &g})
+      for (auto& v : m->reshaped()) v = static_cast<float>(rng.uniform(-1, 1));
+    std::vector<const float*> columns(nx);
+    for (int c = 0; c < nx; ++c) columns[c] = x.col(c).data();
+    Eigen::MatrixXf dots(nx, nw), outer(length, nw);
+    kernels::dot_products<float>(length, nx, columns.data(), nw, w.data(), length, dots.data(), 1, nx, true);
+    kernels::outer_products<float>(length, nx, columns.data(), nw, g.data(), nx, outer.data(), length);
+    const Eigen::MatrixXf dots_ref = x.transpose() * w, outer_ref = x * g;
+    CHECK((dots - dots_ref).cwiseAbs().maxCoeff() < 1e-5f * length);
+    CHECK((outer - outer_ref).cwiseAbs().maxCoeff() < 1e-5f * nx);
+  }
+}
+
+TEST_CASE("one-pass Adam gives adam.hpp's result bit for bit") {
+  Rng rng(37);
+  const int size = 2500;  // more than one chunk, and a partial one
+  Eigen::VectorXf p(size), g(size);
+  for (auto& v : p) v = static_cast<float>(rng.uniform(-1, 1));
+  Eigen::VectorXf q = p;
+  AdamSettings settings;
+  settings.lr = 3e-3;
+  Adam reference(size, settings);
+  OnePassAdam fast(settings);
+  fast.reset(size);
+  for (int step = 0; step < 5; ++step) {
+    for (auto& v : g) v = static_cast<float>(rng.uniform(-2, 2));
+    reference.step(p, g);
+    fast.step(q.data(), g.data());
+  }
+  CHECK((p.array() == q.array()).all());
+  CHECK(fast.steps() == 5);
+}
+
+TEST_CASE("features of a few states (kernels) and of many (Eigen) agree") {
+  MicaRL agent("CartPole-v1", small_settings(), 41);
+  for (int i = 0; i < 3; ++i) agent.iterate();
+  const CascadeQNetwork& net = agent.network();
+  const Eigen::MatrixXf states = random_states(net.input_size(), 40, 9);
+  const Eigen::MatrixXf many = features_of(net, states);
+  for (int j = 0; j < 40; j += 5) {
+    const Eigen::MatrixXf few = features_of(net, states.middleCols(j, 5));
+    CHECK((few - many.middleCols(j, 5)).cwiseAbs().maxCoeff() < 1e-5f);
   }
 }
 
