@@ -5,6 +5,7 @@
 
 int main() {
   micarl::bench::environments();
+  micarl::bench::micarl();
   micarl::bench::baselines();
   return 0;
 }

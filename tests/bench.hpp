@@ -16,6 +16,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 void environments();  // tests/bench_environments.cpp
+void micarl();        // tests/bench_micarl.cpp
 void baselines();     // tests/bench_baselines.cpp
 
 }  // namespace micarl::bench

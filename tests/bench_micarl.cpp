@@ -1,0 +1,113 @@
+// MicaRL's speed (one thread): the machine's yardstick, the training's arithmetic rate at the
+// paper's largest networks, and the cost of one CartPole iteration at the start and the end of a
+// run. Networks of the last iterations are built quickly from random frozen blocks; the timed
+// code is the real training code.
+#include <Eigen/Core>
+#include <fstream>
+#include <string>
+
+#include "bench.hpp"
+#include "micarl.hpp"
+
+namespace micarl::bench {
+
+namespace {
+
+// Appends `blocks` frozen blocks with PyTorch's default weights (uniform in ±1/sqrt(fan_in)).
+void grow_randomly(CascadeQNetwork& net, int blocks, Rng& rng) {
+  for (int k = 0; k < blocks; ++k) {
+    const int d = net.feature_size();
+    const double bound = 1 / std::sqrt(static_cast<double>(d));
+    Eigen::MatrixXf w(d, net.block_size());
+    Eigen::VectorXf b(net.block_size());
+    for (auto& v : w.reshaped()) v = static_cast<float>(rng.uniform(-bound, bound));
+    for (auto& v : b) v = static_cast<float>(rng.uniform(-bound, bound));
+    net.add_block(w, b);
+  }
+}
+
+double peak_rss_mb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024;
+  return 0;
+}
+
+void sgemm() {
+  const int n = 1024;
+  const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
+  Eigen::MatrixXf c(n, n);
+  c.noalias() = a * b;  // warm-up
+  double best = 1e30;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto start = std::chrono::steady_clock::now();
+    c.noalias() = a * b;
+    best = std::min(best, seconds_since(start));
+  }
+  report("sgemm", 2.0 * n * n * n / best * 1e-9, "GFLOP/s");
+}
+
+// n = 50 at iteration 100 (the new block reads 4 + 99*50 = 4954 features): collection, then a
+// few epochs of fit_delta. Useful multiply-adds per epoch: forward and weight gradient of
+// [block; delta head] over the old features for every minibatch state, the new units' part of
+// the head, and (from the second epoch on) the targets' pass over every stored state.
+void training_n50() {
+  MicaRLSettings s;
+  s.block_size = 50;
+  s.epochs = 4;
+  MicaRL agent("CartPole-v1", s, 1);
+  Rng rng(2);
+  grow_randomly(agent.mutable_network(), 99, rng);
+  const CascadeQNetwork& net = agent.network();
+  const double d = net.feature_size(), n = s.block_size, a = net.action_count();
+
+  auto start = std::chrono::steady_clock::now();
+  agent.collect_transitions();
+  const double collect_seconds = seconds_since(start);
+  double cascade = 0;  // multiply-adds of the cascade and the sum head per state
+  for (int k = 0; k < net.blocks(); ++k) cascade += double(net.block_input_size(k)) * n;
+  cascade += d * a;
+  report("micarl_collect_n50_gflops", 2 * cascade * agent.state_count() / collect_seconds * 1e-9, "GFLOP/s");
+
+  agent.add_block();
+  start = std::chrono::steady_clock::now();
+  agent.fit_delta();
+  const double fit_seconds = seconds_since(start);
+  const double batches = s.samples / s.batch;
+  const double per_state_minibatch = 2 * d * (n + a) + 3 * a * n;  // forward + weight gradient
+  const double per_state_targets = d * (n + a) + a * n;
+  const double macs = s.epochs * batches * s.batch * per_state_minibatch +
+                      (s.epochs - 1) * double(agent.state_count()) * per_state_targets;
+  report("micarl_train_n50_gflops", 2 * macs / fit_seconds * 1e-9, "GFLOP/s");
+  report("micarl_train_n50_epoch", fit_seconds / s.epochs, "s");
+  report("micarl_n50_peak_rss", peak_rss_mb(), "MB");
+}
+
+// Seconds of one iterate() (collection, block, 64 epochs, merge) for CartPole, n = 10.
+void cartpole_iterations() {
+  MicaRLSettings s;
+  {
+    MicaRL agent("CartPole-v1", s, 1);
+    const auto start = std::chrono::steady_clock::now();
+    agent.iterate();
+    report("micarl_cartpole_n10_iteration_1", seconds_since(start), "s");
+  }
+  {
+    MicaRL agent("CartPole-v1", s, 1);
+    Rng rng(3);
+    grow_randomly(agent.mutable_network(), 99, rng);
+    const auto start = std::chrono::steady_clock::now();
+    agent.iterate();
+    report("micarl_cartpole_n10_iteration_100", seconds_since(start), "s");
+  }
+}
+
+}  // namespace
+
+void micarl() {
+  sgemm();
+  training_n50();
+  cartpole_iterations();
+}
+
+}  // namespace micarl::bench
