@@ -39,6 +39,14 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features) co
 void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, int first_block) const {
   const Eigen::Index m = features.cols();
   if (features.rows() < feature_size()) throw std::invalid_argument("complete_features: too few rows");
+  if (block_size_ < 24 && m > kSmallBatch && m % kSmallBatch != 0) {
+    // Whole multiples of kSmallBatch through the matrix product, the rest through the kernels
+    // (which read every weight once more: worth it while the blocks are narrow).
+    const Eigen::Index bulk = m / kSmallBatch * kSmallBatch;
+    complete_features(features.leftCols(bulk), first_block);
+    complete_features(features.rightCols(m - bulk), first_block);
+    return;
+  }
   if (m < kSmallBatch) {
     // A few states (one environment, evaluation episodes): dot products on the columns in place.
     const float* columns[kSmallBatch];

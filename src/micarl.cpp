@@ -121,40 +121,37 @@ void MicaRL::collect_transitions() {
     // One step of every copy (the last round may use fewer, so that exactly NB_SAMP are taken).
     const int active = std::min(copies, samples - t);
     const int first = state_count_;
-    ensure_capacity(first + active);
+    ensure_capacity(first + 2 * active);
+    ended.clear();
     for (int k = 0; k < active; ++k) {
       results[k] = envs_.copy(k).step(pending_[k]);
       envs_.observe(k, features().col(first + k).data());  // s' (also when the episode ended)
+      if (results[k].done()) ended.push_back(k);
     }
-    complete_columns(first, active);  // one batched pass through the cascade for all copies
-    state_count_ += active;
-    ended.clear();
+    // A copy whose episode ended starts a new one; its first action is drawn at the reset state.
+    for (int j = 0; j < static_cast<int>(ended.size()); ++j) {
+      envs_.reset(ended[j]);
+      envs_.observe(ended[j], features().col(first + active + j).data());
+    }
+    // One batched pass through the cascade for the new states of all copies.
+    const int count = active + static_cast<int>(ended.size());
+    complete_columns(first, count);
+    state_count_ += count;
     for (int k = 0; k < active; ++k) {
       const int next = first + k;
       const int a_next = sample(sum_old_.col(next).data(), action_rng_);  // a' ~ pi_i(.|s')
       const Step& r = results[k];
       transitions_.add(current_[k], pending_[k], static_cast<float>(r.reward), next, a_next, r.terminated);
       returns_.add(k, r.reward, r.done());
-      if (r.done()) {
-        ended.push_back(k);
-      } else {
-        current_[k] = next;  // within an episode a' is the action executed next
-        pending_[k] = a_next;
-      }
+      current_[k] = next;  // within an episode a' is the action executed next
+      pending_[k] = a_next;
+    }
+    for (int j = 0; j < static_cast<int>(ended.size()); ++j) {
+      const int reset = first + active + j;
+      current_[ended[j]] = reset;
+      pending_[ended[j]] = sample(sum_old_.col(reset).data(), action_rng_);
     }
     t += active;
-    if (!ended.empty()) {  // a new episode starts; its first action is drawn at the reset state
-      const int first_reset = state_count_, count = static_cast<int>(ended.size());
-      ensure_capacity(first_reset + count);
-      for (int j = 0; j < count; ++j) {
-        envs_.reset(ended[j]);
-        envs_.observe(ended[j], features().col(first_reset + j).data());
-        current_[ended[j]] = first_reset + j;
-      }
-      complete_columns(first_reset, count);
-      state_count_ += count;
-      for (int j = 0; j < count; ++j) pending_[ended[j]] = sample(sum_old_.col(first_reset + j).data(), action_rng_);
-    }
   }
   steps_ += samples;
 

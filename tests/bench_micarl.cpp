@@ -48,7 +48,7 @@ void sgemm() {
 }
 
 // n = 50 at iteration 100 (the new block reads 4 + 99*50 = 4954 features): collection, then a
-// few epochs of fit_delta. Useful multiply-adds per epoch: forward and weight gradient of
+// few epochs of fit_delta (best of three). Useful multiply-adds per epoch: forward and weight gradient of
 // [block; delta head] over the old features for every minibatch state, the new units' part of
 // the head, and (from the second epoch on) the targets' pass over every stored state.
 void training_n50() {
@@ -69,10 +69,13 @@ void training_n50() {
   cascade += d * a;
   report("micarl_collect_n50_gflops", 2 * cascade * agent.state_count() / collect_seconds * 1e-9, "GFLOP/s");
 
-  agent.add_block();
-  start = std::chrono::steady_clock::now();
-  agent.fit_delta();
-  const double fit_seconds = seconds_since(start);
+  double fit_seconds = 1e30;  // the best of three (the machine may be shared)
+  for (int rep = 0; rep < 3; ++rep) {
+    agent.add_block();  // a fresh block and delta head each time
+    start = std::chrono::steady_clock::now();
+    agent.fit_delta();
+    fit_seconds = std::min(fit_seconds, seconds_since(start));
+  }
   const double batches = s.samples / s.batch;
   const double per_state_minibatch = 2 * d * (n + a) + 3 * a * n;  // forward + weight gradient
   const double per_state_targets = d * (n + a) + a * n;
