@@ -182,10 +182,10 @@ void add_a2c_options(po::options_description& o) {
   o.add_options()
       ("policy-hidden", po::value<std::string>()->default_value("64,64"), "ReLU hidden layer sizes of the policy network")
       ("value-hidden", po::value<std::string>()->default_value("64,64"), "ReLU hidden layer sizes of the value network")
-      ("gamma", po::value<double>()->default_value(0.99), "discount factor")
+      ("gamma", real_value(0.99), "discount factor")
       ("batch-size", po::value<int>()->default_value(200), "environment steps per update (at least 2)")
-      ("entropy-coef", po::value<double>()->default_value(0.01), "weight of the entropy bonus")
-      ("value-coef", po::value<double>()->default_value(0.5), "weight of the critic's squared error");
+      ("entropy-coef", real_value(0.01), "weight of the entropy bonus")
+      ("value-coef", real_value(0.5), "weight of the critic's squared error");
   add_optimizer_options(o);
 }
 

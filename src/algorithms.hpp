@@ -2,6 +2,7 @@
 // one training run from them. The `train` command picks one by --algo.
 #pragma once
 #include <boost/program_options.hpp>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -36,6 +37,14 @@ struct Algorithm {
 };
 
 const std::vector<Algorithm>& algorithms();
+
+// A real-valued option whose default --help prints as written ("0.99", not Boost's
+// "0.98999999999999999").
+inline po::typed_value<double>* real_value(double default_value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", default_value);
+  return po::value<double>()->default_value(default_value, text);
+}
 
 // Checks a bound: throws ConfigError "--name must be ... (got X)".
 template <class T>

@@ -38,11 +38,11 @@ void add_schedule_options(po::options_description& o) {
 void add_optimizer_options(po::options_description& o) {
   o.add_options()
       ("optimizer", po::value<std::string>()->default_value("rmsprop"), "rmsprop | adam (PyTorch formulas)")
-      ("lr", po::value<double>()->default_value(7e-4), "learning rate")
-      ("rmsprop-alpha", po::value<double>()->default_value(0.99), "RMSprop smoothing constant")
-      ("optimizer-eps", po::value<double>()->default_value(1e-8), "epsilon added outside the square root")
-      ("adam-beta1", po::value<double>()->default_value(0.9), "Adam beta1")
-      ("adam-beta2", po::value<double>()->default_value(0.999), "Adam beta2");
+      ("lr", real_value(7e-4), "learning rate")
+      ("rmsprop-alpha", real_value(0.99), "RMSprop smoothing constant")
+      ("optimizer-eps", real_value(1e-8), "epsilon added outside the square root")
+      ("adam-beta1", real_value(0.9), "Adam beta1")
+      ("adam-beta2", real_value(0.999), "Adam beta2");
 }
 
 BaselineSchedule read_schedule(const po::variables_map& vm) {

@@ -139,16 +139,16 @@ void add_dqn_options(po::options_description& o) {
   add_schedule_options(o);
   o.add_options()
       ("hidden", po::value<std::string>()->default_value("64,64"), "ReLU hidden layer sizes of the Q network")
-      ("gamma", po::value<double>()->default_value(0.99), "discount factor")
+      ("gamma", real_value(0.99), "discount factor")
       ("batch-size", po::value<int>()->default_value(200), "transitions per gradient step (drawn with replacement)")
       ("buffer-size", po::value<int>()->default_value(10'000), "replay memory capacity")
       ("learning-starts", po::value<long>()->default_value(5'000), "uniform random steps before learning; first update after it")
-      ("epsilon-init", po::value<double>()->default_value(1.0), "exploration rate at step 0")
-      ("epsilon-final", po::value<double>()->default_value(0.1), "exploration rate after the decay")
+      ("epsilon-init", real_value(1.0), "exploration rate at step 0")
+      ("epsilon-final", real_value(0.1), "exploration rate after the decay")
       ("epsilon-decay-steps", po::value<long>()->default_value(20'000), "steps of the linear epsilon decay, from step 0")
       ("train-interval", po::value<long>()->default_value(10), "environment steps between update phases")
       ("gradient-steps", po::value<int>()->default_value(10), "gradient steps per update phase")
-      ("tau", po::value<double>()->default_value(0.005), "soft target update rate (after every gradient step)");
+      ("tau", real_value(0.005), "soft target update rate (after every gradient step)");
   add_optimizer_options(o);
 }
 
