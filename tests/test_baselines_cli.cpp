@@ -108,8 +108,8 @@ TEST_CASE("the baselines' --help lists the authors' defaults") {
   ss << in.rdbuf();
   const std::string help = ss.str();
   for (const char* expected : {"--buffer-size arg (=10000)", "--learning-starts arg (=5000)", "--batch-size arg (=200)",
-                               "--epsilon-decay-steps arg (=20000)", "--tau arg (=0.0050000000000000001)",
-                               "--entropy-coef arg (=0.01)", "--steps arg (=1000000)", "--lr arg (=0.00069999999999999999)",
+                               "--epsilon-decay-steps arg (=20000)", "--tau arg (=0.005)",
+                               "--entropy-coef arg (=0.01)", "--gamma arg (=0.99)", "--steps arg (=1000000)", "--lr arg (=0.0007)",
                                "--hidden arg (=64,64)", "--train-interval arg (=10)", "--gradient-steps arg (=10)"})
     CHECK_MESSAGE(help.find(expected) != std::string::npos, expected);
   std::remove("build/test_bl_help.txt");
