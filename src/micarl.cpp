@@ -47,7 +47,8 @@ MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::u
       network_(envs_.observation_size(), envs_.action_count(), settings.block_size, settings.activation),
       returns_(settings.envs),
       current_(settings.envs),
-      pending_(settings.envs) {
+      pending_(settings.envs),
+      ended_(settings.envs, 0) {
   AdamSettings adam;
   adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
   adam_ = OnePassAdam(adam);
@@ -104,54 +105,61 @@ void MicaRL::collect_transitions() {
   sum_old_.resize(network_.action_count(), store_cols_);
   state_count_ = 0;
   for (int k = 0; k < copies; ++k) {
+    if (ended_[k]) envs_.reset(k);  // an episode ended at the last step of the previous iteration
     envs_.observe(k, features().col(k).data());
     current_[k] = k;
   }
   complete_columns(0, copies);
   state_count_ = copies;
-  if (!has_pending_) {  // the very first states: pi_1 is uniform (both heads are zero)
-    for (int k = 0; k < copies; ++k) pending_[k] = sample(sum_old_.col(k).data(), action_rng_);
-    has_pending_ = true;
-  }
+  for (int k = 0; k < copies; ++k)
+    if (!has_pending_ || ended_[k]) {  // a new episode: its first action is drawn at the reset state
+      pending_[k] = sample(sum_old_.col(k).data(), action_rng_);  // (pi_1 is uniform: both heads are zero)
+      ended_[k] = false;
+    }
+  has_pending_ = true;
   // Otherwise the first action of each copy is the a' drawn at the end of the last iteration.
 
+  // Rounds: every copy makes one step, except that a copy whose episode has just ended starts a
+  // new one instead (reset, and its first action drawn at the reset state). Each round is one
+  // batch of exactly `copies` new states through the cascade.
   std::vector<Step> results(copies);
-  std::vector<int> ended;
+  std::vector<char> stepped(copies);
   for (int t = 0; t < samples;) {
-    // One step of every copy (the last round may use fewer, so that exactly NB_SAMP are taken).
-    const int active = std::min(copies, samples - t);
     const int first = state_count_;
-    ensure_capacity(first + 2 * active);
-    ended.clear();
-    for (int k = 0; k < active; ++k) {
-      results[k] = envs_.copy(k).step(pending_[k]);
-      envs_.observe(k, features().col(first + k).data());  // s' (also when the episode ended)
-      if (results[k].done()) ended.push_back(k);
+    ensure_capacity(first + copies);
+    int count = 0, steps = 0;
+    for (int k = 0; k < copies; ++k) {
+      stepped[k] = false;
+      if (ended_[k]) {
+        envs_.reset(k);
+      } else if (t + steps < samples) {  // exactly NB_SAMP transitions: the last round may be partial
+        results[k] = envs_.copy(k).step(pending_[k]);
+        stepped[k] = true;
+        ++steps;
+      } else {
+        continue;
+      }
+      envs_.observe(k, features().col(first + count).data());  // s' (also when the episode ended)
+      ++count;
     }
-    // A copy whose episode ended starts a new one; its first action is drawn at the reset state.
-    for (int j = 0; j < static_cast<int>(ended.size()); ++j) {
-      envs_.reset(ended[j]);
-      envs_.observe(ended[j], features().col(first + active + j).data());
-    }
-    // One batched pass through the cascade for the new states of all copies.
-    const int count = active + static_cast<int>(ended.size());
-    complete_columns(first, count);
+    complete_columns(first, count);  // one batched pass through the cascade
     state_count_ += count;
-    for (int k = 0; k < active; ++k) {
-      const int next = first + k;
-      const int a_next = sample(sum_old_.col(next).data(), action_rng_);  // a' ~ pi_i(.|s')
-      const Step& r = results[k];
-      transitions_.add(current_[k], pending_[k], static_cast<float>(r.reward), next, a_next, r.terminated);
-      returns_.add(k, r.reward, r.done());
-      current_[k] = next;  // within an episode a' is the action executed next
+    for (int k = 0, column = first; k < copies; ++k) {
+      if (!stepped[k] && !ended_[k]) continue;
+      const int a_next = sample(sum_old_.col(column).data(), action_rng_);  // a' ~ pi_i(.|s')
+      if (stepped[k]) {
+        const Step& r = results[k];
+        transitions_.add(current_[k], pending_[k], static_cast<float>(r.reward), column, a_next, r.terminated);
+        returns_.add(k, r.reward, r.done());
+        ended_[k] = r.done();
+      } else {
+        ended_[k] = false;  // the reset state: a_next is the new episode's first action
+      }
+      current_[k] = column;  // within an episode a' is the action executed next
       pending_[k] = a_next;
+      ++column;
     }
-    for (int j = 0; j < static_cast<int>(ended.size()); ++j) {
-      const int reset = first + active + j;
-      current_[ended[j]] = reset;
-      pending_[ended[j]] = sample(sum_old_.col(reset).data(), action_rng_);
-    }
-    t += active;
+    t += steps;
   }
   steps_ += samples;
 

@@ -128,8 +128,10 @@ class MicaRL {
   int iteration_ = 0;
   long steps_ = 0;
 
-  // Collection: per copy the column of its current state and the action already drawn there.
+  // Collection: per copy the column of its current state, the action already drawn there, and
+  // whether its episode has just ended (it starts a new one in the next round).
   std::vector<int> current_, pending_;
+  std::vector<char> ended_;
   bool has_pending_ = false;
 
   // This iteration's data.
