@@ -84,7 +84,7 @@ void MicaRL::complete_columns(int first, int count) {
   columns.bottomRows(store_rows_ - network_.feature_size()).setZero();  // the padding rows
   auto logits = sum_old_.middleCols(first, count);
   network_.sum_values(columns, logits);                              // sum_{k<i} Q_k(s, .)
-  if (!logits.allFinite()) throw Divergence("micarl: the sum head is not finite at a visited state");
+  if (!logits.allFinite()) throw Divergence("the sum head is not finite at a visited state");
 }
 
 void MicaRL::collect_transitions() {
@@ -255,7 +255,7 @@ double MicaRL::fit_delta() {
     }
     last_loss = batches ? total / batches : 0;
     if (!std::isfinite(last_loss))
-      throw Divergence("micarl: the loss is not finite at iteration " + std::to_string(iteration_ + 1) +
+      throw Divergence("the loss is not finite at iteration " + std::to_string(iteration_ + 1) +
                        ", epoch " + std::to_string(epoch));
   }
   return last_loss;
@@ -272,7 +272,7 @@ void MicaRL::merge() {
   // Alg. 1: Q_i = Q_{i-1} + delta^E; Eq. 2: the sum head adds Q_i.
   network_.merge(delta_weights, model_.delta_bias(theta_.data()));
   if (!network_.heads_finite())
-    throw Divergence("micarl: the heads are not finite after iteration " + std::to_string(iteration_ + 1));
+    throw Divergence("the heads are not finite after iteration " + std::to_string(iteration_ + 1));
   ++iteration_;
 }
 
@@ -333,7 +333,7 @@ void add_micarl_options(po::options_description& o) {
   o.add_options()
       ("n", po::value<int>()->default_value(d.block_size), "hidden units added per iteration")
       ("eta", po::value<double>()->default_value(d.eta, "0.1"), "inverse temperature: pi ∝ exp(eta * sum of past Q)")
-      ("epochs", po::value<int>()->default_value(d.epochs), "E, fitted-Q epochs per iteration")
+      ("epochs", po::value<int>()->default_value(d.epochs), "E, fitted-Q epochs per iteration (the paper's 64; the authors' code ran 65)")
       ("iterations", po::value<int>()->default_value(d.iterations), "NB_ITER, policy iterations")
       ("samples", po::value<int>()->default_value(d.samples), "NB_SAMP, transitions collected per iteration")
       ("batch", po::value<int>()->default_value(d.batch), "minibatch size")
@@ -341,7 +341,9 @@ void add_micarl_options(po::options_description& o) {
       ("gamma", po::value<double>()->default_value(d.gamma, "0.99"), "discount")
       ("activation", po::value<std::string>()->default_value("tanh"), "activation of the hidden units: tanh|relu")
       ("envs", po::value<int>()->default_value(d.envs),
-       "environment copies stepped together during collection (1: one environment, as the authors)");
+       "K environment copies stepped together during collection, so that choosing their actions is one "
+       "batched product (1: one environment, the authors' sampling; with 16 each copy still makes 625 "
+       "steps per iteration, more than an episode's 500)");
 }
 
 void run_micarl(const po::variables_map& vm, const RunSpec& spec) {

@@ -130,6 +130,16 @@ TEST_CASE("micarl bad input: one line, exit 2, an existing results file left unt
   std::remove("build/test_mc_bad.ini");
 }
 
+TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored result stays") {
+  const std::string out = "build/test_mc_diverged.csv";
+  { std::ofstream(out) << "a stored result\n"; }
+  CHECK(micarl_train("--algo micarl --env CartPole-v1 --n 3 --samples 500 --epochs 3 --iterations 5 --lr 1e30 --quiet --out " + out) == 3);
+  CHECK(slurp(out) == "a stored result\n");
+  CHECK(slurp("build/test_micarl_cli.err").find("not finite") != std::string::npos);
+  std::remove(out.c_str());
+  std::remove((out + ".partial").c_str());
+}
+
 TEST_CASE("micarl train --help lists every option with its default") {
   REQUIRE(micarl_train("--help", "build/test_mc_help.txt") == 0);
   const std::string help = slurp("build/test_mc_help.txt");
