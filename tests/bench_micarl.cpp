@@ -38,13 +38,16 @@ void sgemm() {
   const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
   Eigen::MatrixXf c(n, n);
   c.noalias() = a * b;  // warm-up
+  // Best of three rounds of 30 products (~0.5 s each): a sustained rate, comparable with the
+  // training figure below, which is also the best of three runs of about that length.
+  const int products = 30;
   double best = 1e30;
-  for (int rep = 0; rep < 5; ++rep) {
+  for (int rep = 0; rep < 3; ++rep) {
     const auto start = std::chrono::steady_clock::now();
-    c.noalias() = a * b;
+    for (int p = 0; p < products; ++p) c.noalias() = a * b;
     best = std::min(best, seconds_since(start));
   }
-  report("sgemm", 2.0 * n * n * n / best * 1e-9, "GFLOP/s");
+  report("sgemm", 2.0 * n * n * n * products / best * 1e-9, "GFLOP/s");
 }
 
 // n = 50 at iteration 100 (the new block reads 4 + 99*50 = 4954 features): collection, then a
