@@ -4,6 +4,7 @@
 // The parameters are one flat float vector (the trainable weights laid out contiguously).
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace micarl {
@@ -29,6 +30,10 @@ class Adam {
   const Settings& settings() const { return settings_; }
   long steps() const { return t_; }
 
+  // One pass over memory, chunk by chunk: each chunk of m, v, p and g stays in the first-level
+  // cache between its three updates, so a step reads and writes every weight once (MicaRL's
+  // n = 50 blocks have ~270 000 trainable weights, more than the second-level cache holds).
+  // The expressions are element-wise, so chunking does not change a single bit.
   void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
     ++t_;
     const float b1 = static_cast<float>(settings_.beta1), b2 = static_cast<float>(settings_.beta2);
@@ -37,9 +42,17 @@ class Adam {
     const float step_size = static_cast<float>(settings_.lr / bias_correction1);
     const float sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
     const float eps = static_cast<float>(settings_.eps);
-    m_ = b1 * m_ + (1 - b1) * grad.array();
-    v_ = b2 * v_ + (1 - b2) * grad.array().square();
-    params.array() -= step_size * m_ / (v_.sqrt() / sqrt_bc2 + eps);
+    constexpr Eigen::Index kChunk = 1024;
+    for (Eigen::Index first = 0; first < m_.size(); first += kChunk) {
+      const Eigen::Index count = std::min(kChunk, m_.size() - first);
+      auto m = m_.segment(first, count);
+      auto v = v_.segment(first, count);
+      const auto g = grad.segment(first, count).array();
+      auto p = params.segment(first, count).array();
+      m = b1 * m + (1 - b1) * g;
+      v = b2 * v + (1 - b2) * g.square();
+      p -= step_size * m / (v.sqrt() / sqrt_bc2 + eps);
+    }
   }
 
  private:

@@ -51,7 +51,7 @@ MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::u
       ended_(settings.envs, 0) {
   AdamSettings adam;
   adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
-  adam_ = OnePassAdam(adam);
+  adam_ = Adam(0, adam);
 }
 
 Rng MicaRL::split_rng() { return rng_.split(); }
@@ -239,7 +239,7 @@ double MicaRL::fit_delta() {
 
     // Alg. 1, "obtain delta^e by SGD": one pass of Adam over shuffled minibatches (Eq. 5),
     // a fresh Adam state every epoch.
-    adam_.reset(theta_.size());
+    adam_.resize(theta_.size());
     for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
     double total = 0;
     for (int m = 0; m < batches; ++m) {
@@ -251,7 +251,7 @@ double MicaRL::fit_delta() {
       }
       total += model_.loss_and_gradient(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
                                         batch_targets_.data(), grad_.data());
-      adam_.step(theta_.data(), grad_.data());
+      adam_.step(theta_, grad_);
     }
     last_loss = batches ? total / batches : 0;
     if (!std::isfinite(last_loss))

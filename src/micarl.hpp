@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "micarl_adam.hpp"
+#include "adam.hpp"
 #include "algorithms.hpp"
 #include "cascade_q_network.hpp"
 #include "delta_model.hpp"
@@ -150,7 +150,7 @@ class MicaRL {
   // Training.
   DeltaModel<float> model_;
   Eigen::VectorXf theta_, grad_, targets_;
-  OnePassAdam adam_;
+  Adam adam_;
   std::vector<int> order_, batch_actions_;
   std::vector<const float*> batch_columns_;
   Eigen::VectorXf batch_targets_;

@@ -8,7 +8,6 @@
 #include "cascade_q_network.hpp"
 #include "delta_model.hpp"
 #include "micarl.hpp"
-#include "micarl_adam.hpp"
 #include "micarl_kernels.hpp"
 #include "policy_stats.hpp"
 #include "run_log.hpp"
@@ -209,26 +208,6 @@ TEST_CASE("the training kernels compute the products they stand for") {
     CHECK((dots - dots_ref).cwiseAbs().maxCoeff() < 1e-5f * length);
     CHECK((outer - outer_ref).cwiseAbs().maxCoeff() < 1e-5f * nx);
   }
-}
-
-TEST_CASE("one-pass Adam gives adam.hpp's result bit for bit") {
-  Rng rng(37);
-  const int size = 2500;  // more than one chunk, and a partial one
-  Eigen::VectorXf p(size), g(size);
-  for (auto& v : p) v = static_cast<float>(rng.uniform(-1, 1));
-  Eigen::VectorXf q = p;
-  AdamSettings settings;
-  settings.lr = 3e-3;
-  Adam reference(size, settings);
-  OnePassAdam fast(settings);
-  fast.reset(size);
-  for (int step = 0; step < 5; ++step) {
-    for (auto& v : g) v = static_cast<float>(rng.uniform(-2, 2));
-    reference.step(p, g);
-    fast.step(q.data(), g.data());
-  }
-  CHECK((p.array() == q.array()).all());
-  CHECK(fast.steps() == 5);
 }
 
 TEST_CASE("features of a few states (kernels) and of many (Eigen) agree") {

@@ -45,3 +45,24 @@ TEST_CASE("two RMSprop steps follow torch.optim.RMSprop's formulas") {
   expected -= 7e-4 * -0.5 / (std::sqrt(v) + 1e-8);
   CHECK(p(0) == doctest::Approx(expected).epsilon(1e-6));
 }
+
+TEST_CASE("Adam's chunked pass gives the whole-vector expression's result bit for bit") {
+  const int size = 2500;  // more than one chunk, and a partial one
+  Eigen::VectorXf p = Eigen::VectorXf::LinSpaced(size, -1.0f, 1.0f), g(size);
+  Eigen::ArrayXf q = p.array(), m = Eigen::ArrayXf::Zero(size), v = Eigen::ArrayXf::Zero(size);
+  AdamSettings settings;
+  settings.lr = 3e-3;
+  Adam adam(size, settings);
+  for (int t = 1; t <= 5; ++t) {
+    for (int k = 0; k < size; ++k) g(k) = std::sin(0.37f * k + t);
+    adam.step(p, g);
+    // The same formulas on the whole vector at once.
+    const float step_size = static_cast<float>(settings.lr / (1 - std::pow(settings.beta1, t)));
+    const float sqrt_bc2 = static_cast<float>(std::sqrt(1 - std::pow(settings.beta2, t)));
+    m = 0.9f * m + (1 - 0.9f) * g.array();
+    v = 0.999f * v + (1 - 0.999f) * g.array().square();
+    q -= step_size * m / (v.sqrt() / sqrt_bc2 + 1e-8f);
+  }
+  CHECK((p.array() == q).all());
+  CHECK(adam.steps() == 5);
+}
