@@ -33,14 +33,16 @@ bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
 Curves load(const ClaimInputs& in, const std::string& config, const std::vector<int>& seeds) {
   Curves c;
   c.config = config;
+  std::string absent;
   for (int seed : seeds) {
     const std::string path = in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
     if (!file_exists(path)) {
-      c.missing += (c.missing.empty() ? "" : ", ") + path;
+      absent += (absent.empty() ? "" : ",") + std::to_string(seed);
       continue;
     }
     c.seeds.push_back(read_results(path));  // a malformed stored file is an error, not a verdict
   }
+  if (!absent.empty()) c.missing = in.results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
   if (c.complete()) c.mean = mean_over_runs(c.seeds);
   return c;
 }

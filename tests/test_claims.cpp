@@ -59,7 +59,7 @@ TEST_CASE("claim C1 holds for a curve that reaches 500 and stays, fails for one 
   CHECK(find(checks, "entropy stays high").verdict == "holds");
   CHECK(find(checks, "DQN reaches 500 at times").verdict == "holds");
   CHECK(find(checks, "A2C reaches 500 at times").verdict == "not run");
-  CHECK(find(checks, "A2C reaches 500 at times").measured.find("a2c-CartPole-v1/seed1.csv") != std::string::npos);
+  CHECK(find(checks, "A2C reaches 500 at times").measured.find("a2c-CartPole-v1/seed{1,2,3,4,5}.csv") != std::string::npos);
   CHECK(find(checks, "more sensitive to eta").verdict == "not run");
 
   fs::remove_all(root);
