@@ -350,7 +350,10 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   const MicaRLSettings s = micarl_settings(vm);
   MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
   Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
-  RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet);
+  // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.
+  const double obs = agent.network().input_size(), n = s.block_size;
+  RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet,
+             [=](long i) { return obs + n * static_cast<double>(i); });
   for (int i = 1; i <= s.iterations; ++i) {
     const IterationResult r = agent.iterate();
     RunRow row;

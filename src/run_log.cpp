@@ -33,9 +33,9 @@ void write_csv_number(std::FILE* f, double x) {
 
 const char* RunLog::header() { return "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"; }
 
-RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet)
+RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet, std::function<double(long)> row_cost)
     : path_(std::move(path)), label_(std::move(label)), total_rows_(total_rows), quiet_(quiet),
-      start_(std::chrono::steady_clock::now()) {
+      row_cost_(row_cost ? std::move(row_cost) : [](long) { return 1.0; }), start_(std::chrono::steady_clock::now()) {
   if (path_.empty()) return;
   const std::string partial = partial_path(path_);
   file_ = std::fopen(partial.c_str(), "w");
@@ -49,6 +49,12 @@ RunLog::~RunLog() {
 
 double RunLog::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+double RunLog::eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost) {
+  double done = 0, left = 0;  // work of the rows so far and of the rows to come
+  for (long k = 1; k <= total_rows; ++k) (k <= rows_done ? done : left) += row_cost(k);
+  return done > 0 ? elapsed * left / done : 0;
 }
 
 void RunLog::add(const RunRow& row) {
@@ -69,7 +75,7 @@ void RunLog::add(const RunRow& row) {
     std::fflush(file_);
   }
   if (!quiet_) {
-    const double eta = row.iteration > 0 ? seconds / row.iteration * (total_rows_ - row.iteration) : 0;
+    const double eta = eta_seconds(seconds, row.iteration, total_rows_, row_cost_);
     std::fprintf(stderr, "[%s] %ld/%ld steps %ld reward %.2f eval %.2f loss %.4g %.1fs ETA %s\n",
                  label_.c_str(), row.iteration, total_rows_, row.steps, row.reward, row.eval_reward,
                  row.loss, seconds, duration(eta).c_str());

@@ -7,6 +7,7 @@
 #pragma once
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -36,8 +37,11 @@ void write_csv_number(std::FILE* f, double x);
 
 class RunLog {
  public:
-  // `label` prefixes the progress lines; `total_rows` gives the ETA. An empty path logs nowhere.
-  RunLog(std::string path, std::string label, long total_rows, bool quiet = false);
+  // `label` prefixes the progress lines; `total_rows` and `row_cost` give the ETA: row_cost(k) is
+  // the relative work of row k (1-based; default: all rows alike; MicaRL's rows grow with the
+  // network). An empty path logs nowhere.
+  RunLog(std::string path, std::string label, long total_rows, bool quiet = false,
+         std::function<double(long)> row_cost = nullptr);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
@@ -49,12 +53,16 @@ class RunLog {
   void finish();
 
   double elapsed_seconds() const;
+  // Seconds left after `rows_done` of `total_rows` rows took `elapsed`, the rows to come weighed
+  // by their cost relative to the rows done.
+  static double eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost);
   static const char* header();
 
  private:
   std::string path_, label_;
   long total_rows_;
   bool quiet_;
+  std::function<double(long)> row_cost_;
   std::FILE* file_ = nullptr;
   std::chrono::steady_clock::time_point start_;
 };

@@ -76,3 +76,12 @@ TEST_CASE("the reward column is the mean of the last 20 completed episodes over 
   returns.add(1, 0.0, true);
   CHECK(returns.mean() == doctest::Approx((6 + 24) * 19 / 2.0 / 20 + 1000.0 / 20));
 }
+
+TEST_CASE("the ETA weighs the rows to come by their cost") {
+  const auto same = [](long) { return 1.0; };
+  const auto growing = [](long k) { return static_cast<double>(k); };
+  CHECK(RunLog::eta_seconds(10.0, 1, 4, same) == doctest::Approx(30.0));
+  CHECK(RunLog::eta_seconds(10.0, 1, 4, growing) == doctest::Approx(90.0));  // rows 2-4 cost 9 times row 1
+  CHECK(RunLog::eta_seconds(60.0, 3, 4, growing) == doctest::Approx(40.0));  // row 4 costs 4/6 of rows 1-3
+  CHECK(RunLog::eta_seconds(5.0, 4, 4, growing) == 0.0);
+}
