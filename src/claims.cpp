@@ -1,6 +1,7 @@
 #include "claims.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -19,12 +20,13 @@ const char* kHolds = "holds";
 const char* kFails = "does not hold";
 const char* kNotRun = "not run";
 
-// The seeds of one configuration, and their mean curve; `missing` names what is not stored.
+// The seeds of one configuration, and the mean curve of those stored; `missing` names the others.
 struct Curves {
   std::string config;
   std::vector<ResultsTable> seeds;
   ResultsTable mean;
   std::string missing;
+  size_t wanted = 0;  // seeds asked for
   bool complete() const { return missing.empty(); }
 };
 
@@ -33,6 +35,7 @@ bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
 Curves load(const ClaimInputs& in, const std::string& config, const std::vector<int>& seeds) {
   Curves c;
   c.config = config;
+  c.wanted = seeds.size();
   std::string absent;
   for (int seed : seeds) {
     const std::string path = in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
@@ -43,7 +46,7 @@ Curves load(const ClaimInputs& in, const std::string& config, const std::vector<
     c.seeds.push_back(read_results(path));  // a malformed stored file is an error, not a verdict
   }
   if (!absent.empty()) c.missing = in.results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
-  if (c.complete()) c.mean = mean_over_runs(c.seeds);
+  if (!c.seeds.empty()) c.mean = mean_over_runs(c.seeds);
   return c;
 }
 
@@ -104,19 +107,29 @@ ClaimCheck check(const std::string& claim, const std::string& what, const std::s
   return ClaimCheck{claim, what, criterion, "", ""};
 }
 
-// A check that needs these curves: "not run" naming the missing files, or computed by `body`.
+// A check that needs these curves, computed by `body` on the seeds that are stored. With none of
+// a curve's seeds stored the verdict is "not run"; with only some, the verdict is marked
+// provisional and says how many seeds it rests on.
 template <class Body>
 ClaimCheck with(const std::vector<const Curves*>& needed, ClaimCheck c, Body&& body) {
   std::string missing;
-  for (const Curves* curves : needed)
+  size_t fewest = SIZE_MAX, wanted = 0;
+  for (const Curves* curves : needed) {
     if (!curves->complete()) missing += (missing.empty() ? "" : "; ") + curves->missing;
-  if (!missing.empty()) {
+    fewest = std::min(fewest, curves->seeds.size());
+    wanted = curves->wanted;
+  }
+  if (fewest == 0) {
     c.measured = "missing: " + missing;
     c.verdict = kNotRun;
     return c;
   }
   const bool ok = body(c.measured);
   c.verdict = ok ? kHolds : kFails;
+  if (!missing.empty()) {
+    c.verdict += " (provisional: " + std::to_string(fewest) + " of " + std::to_string(wanted) + " seeds)";
+    c.measured += "; on the stored seeds only, missing: " + missing;
+  }
   return c;
 }
 
@@ -347,13 +360,20 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& in) {
 std::string claims_markdown(const std::vector<ClaimCheck>& checks) {
   std::ostringstream md;
   int holds = 0, fails = 0, not_run = 0;
-  for (const auto& c : checks) (c.verdict == kHolds ? holds : c.verdict == kFails ? fails : not_run)++;
+  int provisional = 0;
+  for (const auto& c : checks) {
+    if (c.verdict.find("provisional") != std::string::npos)
+      ++provisional;
+    else
+      (c.verdict == kHolds ? holds : c.verdict == kFails ? fails : not_run)++;
+  }
   md << "# Verdicts on the paper's claims\n\n"
      << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (five seeds each; the "
         "sweep, seed 1). \"final\" is the mean of the last 10 rows (the last 100 000 steps) of the five-seed mean "
         "curve; MicaRL is judged on its training reward and the baselines on their evaluation reward, as the paper "
         "plots them. The criteria are ours: the paper states its claims in words.\n\n"
-     << holds << " checks hold, " << fails << " do not hold, " << not_run << " not run.\n\n"
+     << holds << " checks hold, " << fails << " do not hold, " << provisional
+     << " have a provisional verdict (some seeds still missing), " << not_run << " not run.\n\n"
      << "| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
   for (const auto& c : checks)
     md << "| " << c.claim << " | " << c.what << " | " << c.criterion << " | " << c.measured << " | **" << c.verdict << "** |\n";

@@ -16,9 +16,9 @@ namespace {
 // Five seeds of CONFIG whose reward (or eval_reward) follows reward(row, seed).
 template <class Reward>
 void write_runs(const std::string& root, const std::string& config, Reward&& reward, double loss = 1e-3,
-                double entropy = 0.65, double kl = 1e-4) {
+                double entropy = 0.65, double kl = 1e-4, int seeds = 5) {
   fs::create_directories(root + "/runs/" + config);
-  for (int seed = 1; seed <= 5; ++seed) {
+  for (int seed = 1; seed <= seeds; ++seed) {
     std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
     f << RunLog::header() << "\n";
     for (int row = 1; row <= 100; ++row) {
@@ -83,5 +83,18 @@ TEST_CASE("claim C3: a flat -200 MicaRL with uniform policy holds; a learning DQ
   CHECK(find(checks, "MountainCar: A2C learns nothing").verdict == "does not hold");
   const std::string md = claims_markdown(checks);
   CHECK(md.find("| C3 | MountainCar: DQN does learn |") != std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST_CASE("a check on some of the seeds only is marked provisional, with how many it rests on") {
+  const std::string root = "build/test_claims_c";
+  fs::remove_all(root);
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -200.0; }, 1e-4, 0.99, 1e-4, 2);
+  const auto checks = evaluate_claims(inputs(root));
+  const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
+  CHECK(c.verdict == "holds (provisional: 2 of 5 seeds)");
+  CHECK(c.measured.find("seed{3,4,5}.csv") != std::string::npos);
+  // C3 and the n = 50 residual check of C4 both rest on this configuration.
+  CHECK(claims_markdown(checks).find("2 have a provisional verdict") != std::string::npos);
   fs::remove_all(root);
 }
