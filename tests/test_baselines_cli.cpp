@@ -10,36 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "cli_helpers.hpp"
 #include "run_log.hpp"
 
 namespace {
 
-int run(const std::string& args) {
-  const std::string command = "build/micarl train " + args + " >/dev/null 2>build/test_baselines_cli.err";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using namespace micarl::testing;
 
-std::vector<std::string> lines(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-// The file without its last column (seconds).
-std::string without_seconds(const std::string& path) {
-  std::string out;
-  for (const auto& line : lines(path)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream in(line);
-  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
-  return f;
-}
+int run(const std::string& args) { return run_trainer(args, "/dev/null", "build/test_baselines_cli.err"); }
 
 const std::string kShortDqn = "--algo dqn --env CartPole-v1 --steps 3000 --row-steps 1000 --learning-starts 500 --eval-interval 500 --quiet";
 const std::string kShortA2c = "--algo a2c --env CartPole-v1 --steps 4000 --row-steps 1000 --eval-interval 500 --quiet";
@@ -53,11 +31,11 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
     REQUIRE(run(algo + " --seed 3 --out build/test_bl_a.csv") == 0);
     REQUIRE(run(algo + " --seed 3 --out build/test_bl_b.csv") == 0);
     REQUIRE(run(algo + " --seed 4 --out build/test_bl_c.csv") == 0);
-    const auto rows = lines("build/test_bl_a.csv");
+    const auto rows = read_lines("build/test_bl_a.csv");
     REQUIRE(rows.size() == (dqn ? 4u : 5u));
     CHECK(rows[0] == micarl::RunLog::header());
     for (std::size_t r = 1; r < rows.size(); ++r) {
-      const auto f = fields(rows[r]);
+      const auto f = split_fields(rows[r]);
       REQUIRE(f.size() == 9);
       CHECK(f[0] == std::to_string(r));
       CHECK(f[1] == std::to_string(r * 1000));
@@ -77,9 +55,9 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
 TEST_CASE("baseline options come from an INI file too; the command line wins; unknown keys are errors") {
   { std::ofstream("build/test_bl.ini") << "algo = dqn\nenv = CartPole-v1\nsteps = 2000\nrow-steps = 1000\nlearning-starts = 100\nquiet = true\n"; }
   REQUIRE(run("--config build/test_bl.ini --out build/test_bl_ini.csv") == 0);
-  CHECK(lines("build/test_bl_ini.csv").size() == 3u);
+  CHECK(read_lines("build/test_bl_ini.csv").size() == 3u);
   REQUIRE(run("--config build/test_bl.ini --steps 1000 --out build/test_bl_ini.csv") == 0);
-  CHECK(lines("build/test_bl_ini.csv").size() == 2u);
+  CHECK(read_lines("build/test_bl_ini.csv").size() == 2u);
   { std::ofstream("build/test_bl_bad.ini") << "algo = a2c\nenv = CartPole-v1\nsteps = 2000\nepsilon-init = 0.5\n"; }
   CHECK(run("--config build/test_bl_bad.ini") == 2);  // a DQN key given to A2C
   for (const char* f : {"build/test_bl.ini", "build/test_bl_bad.ini", "build/test_bl_ini.csv"}) std::remove(f);

@@ -10,41 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "cli_helpers.hpp"
 #include "run_log.hpp"
 
 namespace {
 
+using namespace micarl::testing;
+
 int micarl_train(const std::string& args, const std::string& out = "/dev/null") {
-  const std::string command = "build/micarl train " + args + " >" + out + " 2>build/test_micarl_cli.err";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> file_lines(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-std::string drop_seconds(const std::string& path) {
-  std::string out;
-  for (const auto& line : file_lines(path)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream in(line);
-  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
-  return f;
+  return run_trainer(args, out, "build/test_micarl_cli.err");
 }
 
 const std::string kShort =
@@ -56,11 +30,11 @@ TEST_CASE("micarl results file: one row per iteration, same seed same bytes, oth
   REQUIRE(micarl_train(kShort + " --envs 4 --eval-episodes 2 --seed 5 --out build/test_mc_a.csv") == 0);
   REQUIRE(micarl_train(kShort + " --envs 4 --eval-episodes 2 --seed 5 --out build/test_mc_b.csv") == 0);
   REQUIRE(micarl_train(kShort + " --envs 4 --eval-episodes 2 --seed 6 --out build/test_mc_c.csv") == 0);
-  const auto rows = file_lines("build/test_mc_a.csv");
+  const auto rows = read_lines("build/test_mc_a.csv");
   REQUIRE(rows.size() == 4u);
   CHECK(rows[0] == micarl::RunLog::header());
   for (std::size_t r = 1; r < rows.size(); ++r) {
-    const auto f = split_csv(rows[r]);
+    const auto f = split_fields(rows[r]);
     REQUIRE(f.size() == 9);
     CHECK(f[0] == std::to_string(r));
     CHECK(f[1] == std::to_string(r * 400));
@@ -72,21 +46,21 @@ TEST_CASE("micarl results file: one row per iteration, same seed same bytes, oth
     CHECK(std::stod(f[6]) >= 0);  // KL
     CHECK(f[7] == std::to_string(3 * r));
   }
-  CHECK(drop_seconds("build/test_mc_a.csv") == drop_seconds("build/test_mc_b.csv"));
-  CHECK(drop_seconds("build/test_mc_a.csv") != drop_seconds("build/test_mc_c.csv"));
+  CHECK(without_seconds("build/test_mc_a.csv") == without_seconds("build/test_mc_b.csv"));
+  CHECK(without_seconds("build/test_mc_a.csv") != without_seconds("build/test_mc_c.csv"));
   // Evaluation has its own random stream: turning it off does not change training.
   REQUIRE(micarl_train(kShort + " --envs 4 --seed 5 --eval-episodes 0 --out build/test_mc_d.csv") == 0);
-  const auto a = file_lines("build/test_mc_a.csv"), d = file_lines("build/test_mc_d.csv");
+  const auto a = read_lines("build/test_mc_a.csv"), d = read_lines("build/test_mc_d.csv");
   REQUIRE(d.size() == a.size());
   for (std::size_t r = 1; r < a.size(); ++r) {
-    auto fa = split_csv(a[r]), fd = split_csv(d[r]);
+    auto fa = split_fields(a[r]), fd = split_fields(d[r]);
     CHECK(fd[3] == "nan");
     fa[3] = fd[3] = "", fa[8] = fd[8] = "";
     CHECK(fa == fd);
   }
   // One environment copy: the paper's sampling.
   REQUIRE(micarl_train(kShort + " --envs 1 --out build/test_mc_e.csv") == 0);
-  CHECK(file_lines("build/test_mc_e.csv").size() == 4u);
+  CHECK(read_lines("build/test_mc_e.csv").size() == 4u);
   for (const char* f : {"build/test_mc_a.csv", "build/test_mc_b.csv", "build/test_mc_c.csv", "build/test_mc_d.csv", "build/test_mc_e.csv"})
     std::remove(f);
 }
@@ -97,13 +71,13 @@ TEST_CASE("micarl options come from an INI file with the same keys; the command 
                                           "iterations = 4\nenvs = 3\neta = 0.5\nactivation = relu\nquiet = true\n";
   }
   REQUIRE(micarl_train("--config build/test_mc.ini --out build/test_mc_ini.csv") == 0);
-  auto rows = file_lines("build/test_mc_ini.csv");
+  auto rows = read_lines("build/test_mc_ini.csv");
   REQUIRE(rows.size() == 5u);
-  CHECK(split_csv(rows[4])[7] == "8");
+  CHECK(split_fields(rows[4])[7] == "8");
   REQUIRE(micarl_train("--config build/test_mc.ini --iterations 2 --n 5 --out build/test_mc_ini.csv") == 0);
-  rows = file_lines("build/test_mc_ini.csv");
+  rows = read_lines("build/test_mc_ini.csv");
   REQUIRE(rows.size() == 3u);
-  CHECK(split_csv(rows[2])[7] == "10");
+  CHECK(split_fields(rows[2])[7] == "10");
   std::remove("build/test_mc_ini.csv");
   std::remove("build/test_mc.ini");
 }
@@ -121,8 +95,8 @@ TEST_CASE("micarl bad input: one line, exit 2, an existing results file left unt
         std::string("--algo nosuchalgo --env CartPole-v1 --quiet --out ") + out}) {
     CAPTURE(bad);
     CHECK(micarl_train(bad) == 2);
-    CHECK(slurp(out) == "a stored result\n");
-    const std::string err = slurp("build/test_micarl_cli.err");
+    CHECK(read_text(out) == "a stored result\n");
+    const std::string err = read_text("build/test_micarl_cli.err");
     CHECK(!err.empty());
     CHECK(err.find('\n') == err.size() - 1);  // one line
   }
@@ -134,15 +108,15 @@ TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored resu
   const std::string out = "build/test_mc_diverged.csv";
   { std::ofstream(out) << "a stored result\n"; }
   CHECK(micarl_train("--algo micarl --env CartPole-v1 --n 3 --samples 500 --epochs 3 --iterations 5 --lr 1e30 --quiet --out " + out) == 3);
-  CHECK(slurp(out) == "a stored result\n");
-  CHECK(slurp("build/test_micarl_cli.err").find("not finite") != std::string::npos);
+  CHECK(read_text(out) == "a stored result\n");
+  CHECK(read_text("build/test_micarl_cli.err").find("not finite") != std::string::npos);
   std::remove(out.c_str());
   std::remove((out + ".partial").c_str());
 }
 
 TEST_CASE("micarl train --help lists every option with its default") {
   REQUIRE(micarl_train("--help", "build/test_mc_help.txt") == 0);
-  const std::string help = slurp("build/test_mc_help.txt");
+  const std::string help = read_text("build/test_mc_help.txt");
   for (const char* option : {"--n arg (=10)", "--eta arg (=0.1)", "--epochs arg (=64)", "--iterations arg (=100)",
                              "--samples arg (=10000)", "--batch arg (=64)", "--lr arg (=0.001)", "--gamma arg (=0.99)",
                              "--activation arg (=tanh)", "--envs arg (=", "--eval-episodes arg (=10)", "--seed arg (=1)"}) {

@@ -6,17 +6,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_helpers.hpp"
 #include "run_log.hpp"
 
 using namespace micarl;
 
 namespace {
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 }  // namespace
 
@@ -37,7 +32,7 @@ TEST_CASE("a results file appears under its name only when the run is complete")
   }
   CHECK(exists(path));
   CHECK_FALSE(exists(path + ".partial"));
-  const std::string text = read_file(path);
+  const std::string text = micarl::testing::read_text(path);
   CHECK(text.rfind(std::string(RunLog::header()) + "\n1,10,9.5,nan,0.25,nan,nan,0,", 0) == 0);
   std::remove(path.c_str());
 }
@@ -55,7 +50,7 @@ TEST_CASE("a diverging row stops the run and leaves a stored result untouched") 
     row.reward = INFINITY;
     CHECK_THROWS_AS(log.add(row), Divergence);
   }
-  CHECK(read_file(path) == "stored\n");
+  CHECK(micarl::testing::read_text(path) == "stored\n");
   std::remove(path.c_str());
   std::remove((path + ".partial").c_str());
 }

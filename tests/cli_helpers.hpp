@@ -1,0 +1,49 @@
+// Helpers of the end-to-end tests that run build/micarl (built by `make test`) and read back
+// what it wrote.
+#pragma once
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace micarl::testing {
+
+// `build/micarl train ARGS`, stdout and stderr to the given files; the exit status (-1 if killed).
+inline int run_trainer(const std::string& args, const std::string& out, const std::string& err) {
+  const std::string command = "build/micarl train " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// A results file without its last column (seconds, the one figure that is not deterministic).
+inline std::string without_seconds(const std::string& path) {
+  std::string out;
+  for (const auto& line : read_lines(path)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+inline std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream in(line);
+  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+  return f;
+}
+
+}  // namespace micarl::testing
