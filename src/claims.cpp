@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "results_table.hpp"
 
 namespace micarl {
@@ -391,12 +392,7 @@ int claims_command(int argc, char** argv) {
       "best", po::value(&best)->multitoken()->required(), "ENV=nN-etaX, the paper's best MicaRL setting per environment")(
       "out", po::value(&out)->default_value(""), "Markdown file (default: standard output)");
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(options).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  if (!parse_command_line(argc, argv, options, vm)) return 0;
   for (const auto& b : best) {
     const auto eq = b.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("--best takes ENV=nN-etaX (got '" + b + "')");

@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "command_line.hpp"
 #include "environment.hpp"
 
 namespace micarl {
@@ -278,12 +279,7 @@ int replay_command(int argc, char** argv) {
        "instead of the per-step one");
   try {
     po::variables_map vm;
-    po::store(po::command_line_parser(argc, argv).options(options).run(), vm);
-    if (vm.count("help")) {
-      std::cout << options << "\n";
-      return 0;
-    }
-    po::notify(vm);
+    if (!parse_command_line(argc, argv, options, vm)) return 0;
   } catch (const po::error& e) {
     std::cerr << "micarl replay: " << e.what() << "\n";
     return 2;

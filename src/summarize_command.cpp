@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <iostream>
 
+#include "command_line.hpp"
 #include "results_table.hpp"
 #include "summarize_command.hpp"
 
@@ -18,12 +19,7 @@ int summarize_command(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("runs", -1);
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(options).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  if (!parse_command_line(argc, argv, options, vm, positional)) return 0;
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
   write_results(mean_over_runs(tables), out);
