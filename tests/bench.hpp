@@ -3,6 +3,7 @@
 #pragma once
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 namespace micarl::bench {
 
@@ -11,8 +12,24 @@ inline void report(const char* name, double value, const char* unit) {
   std::fflush(stdout);
 }
 
-inline double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Every figure is timed in the CPU time of the benchmark's own thread: the work is single-threaded,
+// so this is its time on one core, and the time slices that other processes take on a shared
+// machine do not count (their cache and memory traffic still can).
+struct thread_cpu_clock {
+  using duration = std::chrono::nanoseconds;
+  using rep = duration::rep;
+  using period = duration::period;
+  using time_point = std::chrono::time_point<thread_cpu_clock>;
+  static constexpr bool is_steady = true;
+  static time_point now() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return time_point(duration(static_cast<rep>(t.tv_sec) * 1'000'000'000 + t.tv_nsec));
+  }
+};
+
+inline double seconds_since(thread_cpu_clock::time_point start) {
+  return std::chrono::duration<double>(thread_cpu_clock::now() - start).count();
 }
 
 void environments();  // tests/bench_environments.cpp

@@ -15,7 +15,7 @@ namespace {
 // an evaluation on 10 fresh episodes.
 template <class Agent>
 double steps_per_second(Agent& agent, const std::string& env_id, long steps) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = thread_cpu_clock::now();
   for (long t = 1; t <= steps; ++t) {
     agent.step();
     if (t % 1000 == 0)

@@ -37,7 +37,7 @@ void environments() {
     // Calibrate: grow the step count until one run lasts at least 0.05 s.
     long steps = 100000;
     for (;;) {
-      const auto start = std::chrono::steady_clock::now();
+      const auto start = thread_cpu_clock::now();
       sink = sink + run(*env, rng, steps);
       const double elapsed = seconds_since(start);
       if (elapsed >= 0.05) {
@@ -49,7 +49,7 @@ void environments() {
     // Three runs of ~0.17 s; the best one is reported (a shared machine only ever slows a run).
     double best = 0;
     for (int repeat = 0; repeat < 3; ++repeat) {
-      const auto start = std::chrono::steady_clock::now();
+      const auto start = thread_cpu_clock::now();
       sink = sink + run(*env, rng, steps);
       best = std::max(best, steps / seconds_since(start));
     }

@@ -43,7 +43,7 @@ void sgemm() {
   const int products = 30;
   double best = 1e30;
   for (int rep = 0; rep < 3; ++rep) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = thread_cpu_clock::now();
     for (int p = 0; p < products; ++p) c.noalias() = a * b;
     best = std::min(best, seconds_since(start));
   }
@@ -64,7 +64,7 @@ void training_n50() {
   const CascadeQNetwork& net = agent.network();
   const double d = net.feature_size(), n = s.block_size, a = net.action_count();
 
-  auto start = std::chrono::steady_clock::now();
+  auto start = thread_cpu_clock::now();
   agent.collect_transitions();
   const double collect_seconds = seconds_since(start);
   double cascade = 0;  // multiply-adds of the cascade and the sum head per state
@@ -75,7 +75,7 @@ void training_n50() {
   double fit_seconds = 1e30;  // the best of three (the machine may be shared)
   for (int rep = 0; rep < 3; ++rep) {
     agent.add_block();  // a fresh block and delta head each time
-    start = std::chrono::steady_clock::now();
+    start = thread_cpu_clock::now();
     agent.fit_delta();
     fit_seconds = std::min(fit_seconds, seconds_since(start));
   }
@@ -94,7 +94,7 @@ void cartpole_iterations() {
   MicaRLSettings s;
   {
     MicaRL agent("CartPole-v1", s, 1);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = thread_cpu_clock::now();
     agent.iterate();
     report("micarl_cartpole_n10_iteration_1", seconds_since(start), "s");
   }
@@ -102,7 +102,7 @@ void cartpole_iterations() {
     MicaRL agent("CartPole-v1", s, 1);
     Rng rng(3);
     grow_randomly(agent.mutable_network(), 99, rng);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = thread_cpu_clock::now();
     agent.iterate();
     report("micarl_cartpole_n10_iteration_100", seconds_since(start), "s");
   }
