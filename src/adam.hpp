@@ -2,6 +2,10 @@
 //   m <- b1 m + (1-b1) g,  v <- b2 v + (1-b2) g^2,
 //   p <- p - (lr / (1-b1^t)) * m / (sqrt(v) / sqrt(1-b2^t) + eps).
 // The parameters are one flat float vector (the trainable weights laid out contiguously).
+// A step is `begin_step` (t <- t+1 and the step's float constants) then the element-wise update
+// of every segment; `step` does both for the whole vector. MicaRL's training kernels apply the
+// same update to the weights they have just computed the gradient of, so the result is the same
+// bit for bit (tests/test_kernels.cpp checks it).
 #pragma once
 #include <Eigen/Core>
 #include <algorithm>
@@ -11,6 +15,14 @@ namespace micarl {
 
 struct AdamSettings {
   double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+};
+
+// The float constants of step t. Every implementation of the update (Adam::update below, the
+// fused kernels of micarl_kernels_avx512.cpp) computes the formulas above in this order, rounded
+// to float after each operation: b1*m + (1-b1)*g; b2*v + (1-b2)*(g*g);
+// p - (step_size*m) / (sqrt(v)/sqrt_bc2 + eps).
+struct AdamStep {
+  float b1, b2, one_minus_b1, one_minus_b2, step_size, sqrt_bc2, eps;
 };
 
 class Adam {
@@ -29,30 +41,47 @@ class Adam {
 
   const Settings& settings() const { return settings_; }
   long steps() const { return t_; }
+  Eigen::Index size() const { return m_.size(); }
+  float* first_moment() { return m_.data(); }
+  float* second_moment() { return v_.data(); }
 
-  // One pass over memory, chunk by chunk: each chunk of m, v, p and g stays in the first-level
-  // cache between its three updates, so a step reads and writes every weight once (MicaRL's
-  // n = 50 blocks have ~270 000 trainable weights, more than the second-level cache holds).
-  // The expressions are element-wise, so chunking does not change a single bit.
-  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
+  // t <- t + 1; the constants of that step.
+  AdamStep begin_step() {
     ++t_;
-    const float b1 = static_cast<float>(settings_.beta1), b2 = static_cast<float>(settings_.beta2);
+    AdamStep c;
+    c.b1 = static_cast<float>(settings_.beta1);
+    c.b2 = static_cast<float>(settings_.beta2);
+    c.one_minus_b1 = 1 - c.b1;
+    c.one_minus_b2 = 1 - c.b2;
     const double bias_correction1 = 1 - std::pow(settings_.beta1, static_cast<double>(t_));
     const double bias_correction2 = 1 - std::pow(settings_.beta2, static_cast<double>(t_));
-    const float step_size = static_cast<float>(settings_.lr / bias_correction1);
-    const float sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
-    const float eps = static_cast<float>(settings_.eps);
+    c.step_size = static_cast<float>(settings_.lr / bias_correction1);
+    c.sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
+    c.eps = static_cast<float>(settings_.eps);
+    return c;
+  }
+
+  // The update of elements [first, first + count) of the parameters, with their gradient.
+  // One pass over memory, chunk by chunk: each chunk of m, v, p and g stays in the first-level
+  // cache between its three updates (the expressions are element-wise: chunking changes no bit).
+  void update(const AdamStep& c, float* params, const float* grad, Eigen::Index first, Eigen::Index count) {
     constexpr Eigen::Index kChunk = 1024;
-    for (Eigen::Index first = 0; first < m_.size(); first += kChunk) {
-      const Eigen::Index count = std::min(kChunk, m_.size() - first);
-      auto m = m_.segment(first, count);
-      auto v = v_.segment(first, count);
-      const auto g = grad.segment(first, count).array();
-      auto p = params.segment(first, count).array();
-      m = b1 * m + (1 - b1) * g;
-      v = b2 * v + (1 - b2) * g.square();
-      p -= step_size * m / (v.sqrt() / sqrt_bc2 + eps);
+    for (Eigen::Index begin = first; begin < first + count; begin += kChunk) {
+      const Eigen::Index size = std::min(kChunk, first + count - begin);
+      auto m = m_.segment(begin, size);
+      auto v = v_.segment(begin, size);
+      const auto g = Eigen::Map<const Eigen::ArrayXf>(grad + begin, size);
+      auto p = Eigen::Map<Eigen::ArrayXf>(params + begin, size);
+      m = c.b1 * m + c.one_minus_b1 * g;
+      v = c.b2 * v + c.one_minus_b2 * g.square();
+      p -= c.step_size * m / (v.sqrt() / c.sqrt_bc2 + c.eps);
     }
+  }
+
+  // One whole step.
+  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
+    const AdamStep c = begin_step();
+    update(c, params.data(), grad.data(), 0, m_.size());
   }
 
  private:

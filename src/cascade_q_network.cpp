@@ -39,7 +39,7 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features) co
 void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, int first_block) const {
   const Eigen::Index m = features.cols();
   if (features.rows() < feature_size()) throw std::invalid_argument("complete_features: too few rows");
-  if (block_size_ < 24 && m > kSmallBatch && m % kSmallBatch != 0) {
+  if (!kernels::kHandKernels && block_size_ < 24 && m > kSmallBatch && m % kSmallBatch != 0) {
     // Whole multiples of kSmallBatch through the matrix product, the rest through the kernels
     // (which read every weight once more: worth it while the blocks are narrow).
     const Eigen::Index bulk = m / kSmallBatch * kSmallBatch;
@@ -47,13 +47,15 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
     complete_features(features.rightCols(m - bulk), first_block);
     return;
   }
-  if (m < kSmallBatch) {
-    // A few states (one environment, evaluation episodes): dot products on the columns in place.
-    const float* columns[kSmallBatch];
-    for (Eigen::Index c = 0; c < m; ++c) columns[c] = features.col(c).data();
+  if (kernels::kHandKernels || m < kSmallBatch) {
+    // Dot products on the columns in place: with the AVX-512 kernels for any number of states
+    // (one pass over each block's weights for all of them), else for a few states (one
+    // environment, evaluation episodes).
+    columns_.resize(m);
+    for (Eigen::Index c = 0; c < m; ++c) columns_[c] = features.col(c).data();
     for (int k = first_block; k < blocks(); ++k) {
       const int d = block_input_size(k);
-      kernels::dot_products<float>(d, static_cast<int>(m), columns, block_size_, block_weights_t_[k].data(), d,
+      kernels::dot_products<float>(d, static_cast<int>(m), columns_.data(), block_size_, block_weights_t_[k].data(), d,
                                    features.data() + d, features.outerStride(), 1);
       auto h = features.middleRows(d, block_size_);
       h.colwise() += block_bias_[k];

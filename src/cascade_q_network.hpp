@@ -67,8 +67,9 @@ class CascadeQNetwork {
   // True when every weight and bias of both heads is finite.
   bool heads_finite() const;
 
-  // Batches of fewer states than this go through micarl_kernels.hpp's dot products, larger ones
-  // through Eigen's matrix product (each is the faster one there).
+  // Portable build: batches of fewer states than this go through micarl_kernels.hpp's dot
+  // products, larger ones through Eigen's matrix product (each is the faster one there). With
+  // the AVX-512 kernels every batch goes through them.
   static constexpr int kSmallBatch = 16;
 
   // The activation in place (pre-activation in, output out).
@@ -82,6 +83,7 @@ class CascadeQNetwork {
   Eigen::MatrixXf q_weights_, sum_weights_;
   Eigen::VectorXf q_bias_, sum_bias_;
   mutable Eigen::MatrixXf scratch_;  // (m x n) block outputs before they are stored as rows
+  mutable std::vector<const float*> columns_;  // the states' columns, for the kernels
 };
 
 }  // namespace micarl

@@ -19,6 +19,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "adam.hpp"
 #include "cascade_q_network.hpp"
 #include "micarl_kernels.hpp"
 
@@ -54,7 +55,7 @@ class DeltaModel {
   void values(const Scalar* theta, const Eigen::Ref<const Matrix>& x, Eigen::Ref<Matrix> out, Matrix* hidden = nullptr) {
     const Eigen::Index m = x.cols();
     z_.resize(m, n_ + a_);
-    if (narrow()) {
+    if (use_kernels()) {
       columns_.resize(m);
       for (Eigen::Index c = 0; c < m; ++c) columns_[c] = x.data() + c * x.outerStride();
       kernels::dot_products<Scalar>(d_, static_cast<int>(m), columns_.data(), n_ + a_, theta, d_, z_.data(), 1, m, true);
@@ -73,9 +74,65 @@ class DeltaModel {
   // the columns x[0..b) (d values each).
   Scalar loss_and_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                            const Scalar* targets, Scalar* grad) {
+    const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
+    // One product X G for the weights of F = [W_b; W_do]^T.
+    if (use_kernels())
+      kernels::outer_products<Scalar>(d_, b, x, n_ + a_, g_.data(), b, grad, d_);
+    else
+      fused(grad).noalias() = x_ * g_;
+    return loss;
+  }
+
+  // One SGD step of Alg. 1's inner loop: the loss and gradient above, then Adam's step on theta.
+  // With the AVX-512 kernels the gradient of F (all but a few hundred of the parameters) goes
+  // straight from the product's registers into Adam's update, never through memory; the result
+  // is the same bit for bit as loss_and_gradient followed by adam.step (tests/test_kernels.cpp).
+  Scalar train_step(Scalar* theta, const Scalar* const* x, int b, const int* actions, const Scalar* targets,
+                    Scalar* grad, Adam& adam) {
+    if constexpr (std::is_same_v<Scalar, float> && kernels::kHandKernels) {
+      const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
+      const AdamStep step = adam.begin_step();
+      kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment(),
+                                   adam.second_moment(), d_);
+      adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
+      return loss;
+    } else {
+      const Scalar loss = loss_and_gradient(theta, x, b, actions, targets, grad);
+      Eigen::Map<Vector> p(theta, parameter_count());
+      adam.step(p, Eigen::Map<const Vector>(grad, parameter_count()));
+      return loss;
+    }
+  }
+
+  // The same for the columns of a matrix (d x B).
+  Scalar loss_and_gradient(const Scalar* theta, const Eigen::Ref<const Matrix>& x, const int* actions,
+                           const Scalar* targets, Scalar* grad) {
+    columns_.resize(x.cols());
+    for (Eigen::Index c = 0; c < x.cols(); ++c) columns_[c] = x.data() + c * x.outerStride();
+    return loss_and_gradient(theta, columns_.data(), static_cast<int>(x.cols()), actions, targets, grad);
+  }
+
+  // Below this many trainable columns (n + A) the portable products use the kernels of
+  // micarl_kernels.hpp; above, Eigen's general product (which is then the faster one). The
+  // AVX-512 kernels are used for every width.
+  static constexpr int kNarrow = 24;
+  bool narrow() const { return n_ + a_ < kNarrow; }
+  bool use_kernels() const { return narrow() || (std::is_same_v<Scalar, float> && kernels::kHandKernels); }
+
+ private:
+  template <class P> using Mat = std::conditional_t<std::is_const_v<P>, const Matrix, Matrix>;
+  template <class P> using Vec = std::conditional_t<std::is_const_v<P>, const Vector, Vector>;
+  Eigen::Index off_bb() const { return Eigen::Index(d_) * (n_ + a_); }
+  Eigen::Index off_wdn() const { return off_bb() + n_; }
+  Eigen::Index off_bd() const { return off_wdn() + Eigen::Index(a_) * n_; }
+
+  // The forward pass on a minibatch and the backward pass down to G = dL/dZ (g_, B x (n+A)):
+  // the loss, and the gradients of b_b, W_dn and b_d into grad. F's gradient is X G.
+  Scalar forward_and_head_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
+                                   const Scalar* targets, Scalar* grad) {
     // Forward: one product X^T F gives the block's pre-activations and W_do phi_{i-1}.
     z_.resize(b, n_ + a_);
-    if (narrow()) {
+    if (use_kernels()) {
       kernels::dot_products<Scalar>(d_, b, x, n_ + a_, theta, d_, z_.data(), 1, b, true);
     } else {
       x_.resize(d_, b);
@@ -108,33 +165,8 @@ class DeltaModel {
     else
       gu.array() *= (h.array() > Scalar(0)).template cast<Scalar>();
     block_bias(grad) = gu.colwise().sum().transpose();
-    // One product X G for the weights of F = [W_b; W_do]^T.
-    if (narrow())
-      kernels::outer_products<Scalar>(d_, b, x, n_ + a_, g_.data(), b, grad, d_);
-    else
-      fused(grad).noalias() = x_ * g_;
     return loss;
   }
-
-  // The same for the columns of a matrix (d x B).
-  Scalar loss_and_gradient(const Scalar* theta, const Eigen::Ref<const Matrix>& x, const int* actions,
-                           const Scalar* targets, Scalar* grad) {
-    columns_.resize(x.cols());
-    for (Eigen::Index c = 0; c < x.cols(); ++c) columns_[c] = x.data() + c * x.outerStride();
-    return loss_and_gradient(theta, columns_.data(), static_cast<int>(x.cols()), actions, targets, grad);
-  }
-
-  // Below this many trainable columns (n + A) the products use the kernels of
-  // micarl_kernels.hpp; above, Eigen's general product (which is then the faster one).
-  static constexpr int kNarrow = 24;
-  bool narrow() const { return n_ + a_ < kNarrow; }
-
- private:
-  template <class P> using Mat = std::conditional_t<std::is_const_v<P>, const Matrix, Matrix>;
-  template <class P> using Vec = std::conditional_t<std::is_const_v<P>, const Vector, Vector>;
-  Eigen::Index off_bb() const { return Eigen::Index(d_) * (n_ + a_); }
-  Eigen::Index off_wdn() const { return off_bb() + n_; }
-  Eigen::Index off_bd() const { return off_wdn() + Eigen::Index(a_) * n_; }
 
   // From z_ = X^T F (m x (n+A)): z_'s first n columns become h_i = act(. + b_b), its last A
   // columns delta = . + h_i W_dn^T + b_d.

@@ -204,7 +204,10 @@ void MicaRL::add_block() {
 }
 
 void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
-  constexpr int kChunk = 512;  // states per product (keeps the workspace small)
+  // States per product: with the AVX-512 kernels, 64 (a chunk of rows of 64 columns stays in the
+  // second-level cache while every weight column reads it, so the store streams from memory
+  // once); for Eigen's product, 512 (keeps the workspace small).
+  const int kChunk = kernels::kHandKernels ? 64 : 512;
   for (int first = 0; first < state_count_; first += kChunk) {
     const int count = std::min(kChunk, state_count_ - first);
     model_.values(theta_.data(), state_features().middleCols(first, count), out.middleCols(first, count));
@@ -249,9 +252,8 @@ double MicaRL::fit_delta() {
         batch_actions_[j] = transitions_.action[t];
         batch_targets_[j] = targets_[t];
       }
-      total += model_.loss_and_gradient(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
-                                        batch_targets_.data(), grad_.data());
-      adam_.step(theta_, grad_);
+      total += model_.train_step(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
+                                 batch_targets_.data(), grad_.data(), adam_);
     }
     last_loss = batches ? total / batches : 0;
     if (!std::isfinite(last_loss))

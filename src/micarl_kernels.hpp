@@ -1,6 +1,8 @@
-// The two small matrix kernels of MicaRL's training when the trainable part is narrow
-// (n + |A| < 24 columns: n = 10 or 20), where a general matrix product spends most of its time
-// packing its operands. Both read the states' feature columns in place, through pointers (the
+// MicaRL's matrix kernels, portable version (on Eigen's SIMD packets): the products of training
+// when the trainable part is narrow (n + |A| < 24 columns: n = 10 or 20), where a general matrix
+// product spends most of its time packing its operands. On machines with AVX-512 the float
+// versions are the hand-written kernels of micarl_kernels_avx512.cpp (MICARL_AVX512_KERNELS),
+// used for every size; these templates remain for double (the tests' references). Both read the states' feature columns in place, through pointers (the
 // minibatch's columns are scattered over the iteration's store, so nothing is gathered), and
 // both are register-blocked on Eigen's SIMD packets with fused multiply-adds.
 //
@@ -10,6 +12,12 @@
 // Vectors have `length` entries; the tail beyond the last full packet is done in scalar code.
 #pragma once
 #include <Eigen/Core>
+
+#include "adam.hpp"
+
+#if defined(__AVX512F__) && !defined(MICARL_PORTABLE_KERNELS)
+#define MICARL_AVX512_KERNELS 1
+#endif
 
 namespace micarl::kernels {
 
@@ -144,5 +152,23 @@ void outer_products(Eigen::Index length, int count_x, const Scalar* const* x, in
     default: break;
   }
 }
+
+// True when the float products are the hand-written AVX-512 kernels: then they are used for
+// every shape, and the weight gradient can be fused with Adam's step (outer_products_adam).
+#ifdef MICARL_AVX512_KERNELS
+constexpr bool kHandKernels = true;
+template <>
+void dot_products<float>(Eigen::Index length, int count_x, const float* const* x, int count_w, const float* w,
+                         Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj, bool prefetch);
+template <>
+void outer_products<float>(Eigen::Index length, int count_x, const float* const* x, int count_g, const float* g,
+                           Eigen::Index ldg, float* out, Eigen::Index ldo);
+// outer_products into the gradient of the weights p[r + j*ld] (r < length, j < count_g), then
+// Adam's step `step` on p with its moments m and v (same layout), the gradient never stored.
+void outer_products_adam(Eigen::Index length, int count_x, const float* const* x, int count_g, const float* g,
+                         Eigen::Index ldg, const AdamStep& step, float* p, float* m, float* v, Eigen::Index ld);
+#else
+constexpr bool kHandKernels = false;
+#endif
 
 }  // namespace micarl::kernels

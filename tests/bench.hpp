@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <string>
 
 namespace micarl::bench {
 
@@ -32,6 +33,8 @@ inline double seconds_since(thread_cpu_clock::time_point start) {
   return std::chrono::duration<double>(thread_cpu_clock::now() - start).count();
 }
 
+void kernels();       // tests/bench_kernels.cpp: the FMA peaks and MicaRL's products
+double fma_peak_fp32();  // GFLOP/s measured by kernels() (0 without AVX-512)
 void environments();  // tests/bench_environments.cpp
 void micarl();        // tests/bench_micarl.cpp
 void baselines();     // tests/bench_baselines.cpp

@@ -1,0 +1,157 @@
+// The machine's yardstick and MicaRL's products on their own (one thread).
+//
+//   fma_peak_fp32 / fma_peak_bf16: GFLOP/s of independent chains of 512-bit FMAs / VDPBF16PS
+//   (16 accumulators: more than latency x pipes = 4 x 2, so the pipes never wait).
+//   kernel_*: the products of an n = 50 iteration at 100 iterations (d = 4960 rows, n + A = 52
+//   columns), each also as a fraction of the FP32 peak measured in the same run.
+#include <immintrin.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <vector>
+
+#include "adam.hpp"
+#include "bench.hpp"
+#include "micarl_kernels.hpp"
+#include "rng.hpp"
+
+namespace micarl::bench {
+
+namespace {
+
+double fp32_peak = 0;  // GFLOP/s, set by fma_peaks()
+
+void report_rate(const char* name, double flops, double seconds) {
+  const double rate = flops / seconds * 1e-9;
+  report(name, rate, "GFLOP/s");
+  if (fp32_peak > 0) {
+    std::string ratio = std::string(name) + "_of_peak";
+    report(ratio.c_str(), rate / fp32_peak, "x");
+  }
+}
+
+// 16 independent accumulators, `rounds` x 16 FMAs (or VDPBF16PS). The empty asm statement
+// makes the compiler keep all 16 in registers and keeps it from folding the chains.
+#define MICARL_CHAINS(OP)                                                                          \
+  __m512 a0 = _mm512_set1_ps(1.0f), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0, \
+         a8 = a0, a9 = a0, a10 = a0, a11 = a0, a12 = a0, a13 = a0, a14 = a0, a15 = a0;             \
+  for (long r = 0; r < rounds; ++r) {                                                              \
+    a0 = OP(a0), a1 = OP(a1), a2 = OP(a2), a3 = OP(a3), a4 = OP(a4), a5 = OP(a5), a6 = OP(a6);     \
+    a7 = OP(a7), a8 = OP(a8), a9 = OP(a9), a10 = OP(a10), a11 = OP(a11), a12 = OP(a12);            \
+    a13 = OP(a13), a14 = OP(a14), a15 = OP(a15);                                                   \
+    __asm__ volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5), "+v"(a6),    \
+                     "+v"(a7));                                                                     \
+    __asm__ volatile("" : "+v"(a8), "+v"(a9), "+v"(a10), "+v"(a11), "+v"(a12), "+v"(a13),          \
+                     "+v"(a14), "+v"(a15));                                                         \
+  }                                                                                                \
+  const __m512 s = _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(a0, a8), _mm512_add_ps(a1, a9)),      \
+                                 _mm512_add_ps(_mm512_add_ps(a2, a10), _mm512_add_ps(a3, a11)));    \
+  return _mm512_reduce_add_ps(s) + _mm512_reduce_add_ps(_mm512_add_ps(a4, a12)) +                  \
+         _mm512_reduce_add_ps(_mm512_add_ps(a5, a13)) + _mm512_reduce_add_ps(_mm512_add_ps(a6, a14)) + \
+         _mm512_reduce_add_ps(_mm512_add_ps(a7, a15));
+
+#ifdef __AVX512F__
+__attribute__((noinline)) double fma_chains(long rounds) {
+  const __m512 a = _mm512_set1_ps(0.999999f), b = _mm512_set1_ps(1e-7f);
+#define MICARL_FMA(x) _mm512_fmadd_ps(x, a, b)
+  MICARL_CHAINS(MICARL_FMA)
+#undef MICARL_FMA
+}
+#endif
+
+#ifdef __AVX512BF16__
+__attribute__((noinline)) double dpbf16_chains(long rounds) {
+  const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-3f), _mm512_set1_ps(2e-3f));
+  const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-4f), _mm512_set1_ps(3e-4f));
+#define MICARL_DP(x) _mm512_dpbf16_ps(x, a, b)
+  MICARL_CHAINS(MICARL_DP)
+#undef MICARL_DP
+}
+#endif
+#undef MICARL_CHAINS
+
+// Best of three of `body()`, in thread CPU seconds.
+template <class F>
+double best_of_three(F&& body) {
+  double best = 1e30;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto start = thread_cpu_clock::now();
+    body();
+    best = std::min(best, seconds_since(start));
+  }
+  return best;
+}
+
+void fma_peaks() {
+#ifdef __AVX512F__
+  const long rounds = 20'000'000;
+  volatile double sink = 0;
+  fma_chains(rounds / 10);
+  const double t = best_of_three([&] { sink = sink + fma_chains(rounds); });
+  fp32_peak = 16.0 * 16 * 2 * rounds / t * 1e-9;
+  report("fma_peak_fp32", fp32_peak, "GFLOP/s");
+#endif
+#ifdef __AVX512BF16__
+  const double tb = best_of_three([&] { sink = sink + dpbf16_chains(rounds); });
+  report("fma_peak_bf16", 16.0 * 32 * 2 * rounds / tb * 1e-9, "GFLOP/s");
+#endif
+}
+
+// An n = 50 iteration's shapes: a store of `states` columns of d rows; minibatches of 64 random
+// columns; the fused weights F (d x 52) with Adam's moments.
+void products() {
+  const int d = 4960, columns = 52, batch = 64, states = 11'000;
+  Rng rng(5);
+  Eigen::MatrixXf store(d, states), f(d, columns), g(batch, columns), z(batch, columns);
+  for (auto* m : {&store, &f, &g})
+    for (auto& v : m->reshaped()) v = static_cast<float>(rng.uniform(-1, 1));
+  Eigen::VectorXf zeros = Eigen::VectorXf::Zero(d * columns), m = zeros, v = zeros;
+  std::vector<const float*> x(batch);
+  const int batches = 40;
+  std::vector<std::vector<const float*>> minibatches(batches, std::vector<const float*>(batch));
+  for (auto& mb : minibatches)
+    for (auto& p : mb) p = store.col(rng.uniform_int(states)).data();
+  const double flops = 2.0 * d * columns * batch * batches;
+
+  const double t_dot = best_of_three([&] {
+    for (auto& mb : minibatches) kernels::dot_products<float>(d, batch, mb.data(), columns, f.data(), d, z.data(), 1, batch, true);
+  });
+  report_rate("kernel_forward_minibatch", flops, t_dot);
+  Eigen::MatrixXf grad(d, columns);
+  const double t_outer = best_of_three([&] {
+    for (auto& mb : minibatches) kernels::outer_products<float>(d, batch, mb.data(), columns, g.data(), batch, grad.data(), d);
+  });
+  report_rate("kernel_gradient_minibatch", flops, t_outer);
+#ifdef MICARL_AVX512_KERNELS
+  Adam adam(d * columns);
+  g *= 1e-3f;
+  const double t_fused = best_of_three([&] {
+    for (auto& mb : minibatches) {
+      const AdamStep step = adam.begin_step();
+      kernels::outer_products_adam(d, batch, mb.data(), columns, g.data(), batch, step, f.data(),
+                                   adam.first_moment(), adam.second_moment(), d);
+    }
+  });
+  report_rate("kernel_gradient_adam_minibatch", flops, t_fused);
+#endif
+  // The targets' pass: every stored state, in groups of 64 contiguous columns.
+  Eigen::MatrixXf all(states, columns);
+  const double t_targets = best_of_three([&] {
+    for (int first = 0; first + batch <= states; first += batch) {
+      for (int j = 0; j < batch; ++j) x[j] = store.col(first + j).data();
+      kernels::dot_products<float>(d, batch, x.data(), columns, f.data(), d, all.data() + first, 1, states, true);
+    }
+  });
+  report_rate("kernel_targets_pass", 2.0 * d * columns * (states / batch * batch), t_targets);
+}
+
+}  // namespace
+
+void kernels() {
+  fma_peaks();
+  products();
+}
+
+double fma_peak_fp32() { return fp32_peak; }
+
+}  // namespace micarl::bench
