@@ -2,12 +2,14 @@
 #
 # Build: C++17, -O3 -march=native (the binary is tuned to the machine that builds it; results
 # are deterministic for a given binary). -ffp-contract=off keeps a*b+c as two roundings, as
-# NumPy computes it, so the environments match Gymnasium exactly. -Wno-maybe-uninitialized:
+# NumPy computes it, so the environments match Gymnasium exactly. -fno-math-errno changes no
+# value (no code here reads errno); it lets GCC vectorise std::sqrt as the exact vector square root
+# (Adam's update, src/adam.hpp). -Wno-maybe-uninitialized:
 # GCC 12 reports ~1000 false positives inside its own AVX-512 intrinsics as Eigen inlines them.
 
 SHELL    := /bin/bash
 CXX      ?= g++
-CXXFLAGS ?= -std=c++17 -O3 -march=native -ffp-contract=off -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
+CXXFLAGS ?= -std=c++17 -O3 -march=native -ffp-contract=off -fno-math-errno -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
             -Wno-maybe-uninitialized
 CPPFLAGS += -Isrc -Ienvs -isystem /usr/include/eigen3 -MMD -MP
 LDLIBS   += -lboost_program_options

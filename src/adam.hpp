@@ -61,20 +61,23 @@ class Adam {
     return c;
   }
 
-  // The update of elements [first, first + count) of the parameters, with their gradient.
-  // One pass over memory, chunk by chunk: each chunk of m, v, p and g stays in the first-level
-  // cache between its three updates (the expressions are element-wise: chunking changes no bit).
-  void update(const AdamStep& c, float* params, const float* grad, Eigen::Index first, Eigen::Index count) {
-    constexpr Eigen::Index kChunk = 1024;
-    for (Eigen::Index begin = first; begin < first + count; begin += kChunk) {
-      const Eigen::Index size = std::min(kChunk, first + count - begin);
-      auto m = m_.segment(begin, size);
-      auto v = v_.segment(begin, size);
-      const auto g = Eigen::Map<const Eigen::ArrayXf>(grad + begin, size);
-      auto p = Eigen::Map<Eigen::ArrayXf>(params + begin, size);
-      m = c.b1 * m + c.one_minus_b1 * g;
-      v = c.b2 * v + c.one_minus_b2 * g.square();
-      p -= c.step_size * m / (v.sqrt() / c.sqrt_bc2 + c.eps);
+  // The update of elements [first, first + count) of the parameters, with their gradient: one
+  // pass over memory, each element's m, v and p updated together. Written element by element so
+  // that every element gets the same IEEE operations whether the compiler vectorises it or not
+  // (sqrt included: -fno-math-errno lets GCC use the exact vector square root, where Eigen's
+  // array sqrt is an rsqrt approximation in vector lanes and exact in the scalar ones), and so
+  // that the fused kernels can reproduce it bit for bit whatever the alignment.
+  void update(const AdamStep& c, float* __restrict params, const float* __restrict grad, Eigen::Index first,
+              Eigen::Index count) {
+    float* __restrict m = m_.data();
+    float* __restrict v = v_.data();
+    for (Eigen::Index i = first; i < first + count; ++i) {
+      const float g = grad[i];
+      const float mi = c.b1 * m[i] + c.one_minus_b1 * g;
+      const float vi = c.b2 * v[i] + c.one_minus_b2 * (g * g);
+      m[i] = mi;
+      v[i] = vi;
+      params[i] -= c.step_size * mi / (std::sqrt(vi) / c.sqrt_bc2 + c.eps);
     }
   }
 

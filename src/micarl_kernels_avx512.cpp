@@ -25,6 +25,8 @@
 #include "micarl_kernels.hpp"
 
 #ifdef MICARL_AVX512_KERNELS
+// GCC 12 reports its own AVX-512 reduction intrinsics' "undefined" operands as uninitialized.
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 
 #include <algorithm>

@@ -70,7 +70,9 @@ void training_n50() {
   double cascade = 0;  // multiply-adds of the cascade and the sum head per state
   for (int k = 0; k < net.blocks(); ++k) cascade += double(net.block_input_size(k)) * n;
   cascade += d * a;
-  report("micarl_collect_n50_gflops", 2 * cascade * agent.state_count() / collect_seconds * 1e-9, "GFLOP/s");
+  const double collect_rate = 2 * cascade * agent.state_count() / collect_seconds * 1e-9;
+  report("micarl_collect_n50_gflops", collect_rate, "GFLOP/s");
+  if (fma_peak_fp32() > 0) report("micarl_collect_n50_of_peak", collect_rate / fma_peak_fp32(), "x");
 
   double fit_seconds = 1e30;  // the best of three (the machine may be shared)
   for (int rep = 0; rep < 3; ++rep) {
@@ -84,9 +86,37 @@ void training_n50() {
   const double per_state_targets = d * (n + a) + a * n;
   const double macs = s.epochs * batches * s.batch * per_state_minibatch +
                       (s.epochs - 1) * double(agent.state_count()) * per_state_targets;
-  report("micarl_train_n50_gflops", 2 * macs / fit_seconds * 1e-9, "GFLOP/s");
+  const double train_rate = 2 * macs / fit_seconds * 1e-9;
+  report("micarl_train_n50_gflops", train_rate, "GFLOP/s");
+  if (fma_peak_fp32() > 0) report("micarl_train_n50_of_peak", train_rate / fma_peak_fp32(), "x");
   report("micarl_train_n50_epoch", fit_seconds / s.epochs, "s");
   report("micarl_n50_peak_rss", peak_rss_mb(), "MB");
+}
+
+// Acting: one round of collection (the K = 16 copies' new states through the cascade of 99 frozen
+// blocks of n = 50, one pass over each block's weights for all of them), and a single state (the
+// authors' one environment, --envs 1).
+void acting_n50() {
+  CascadeQNetwork net(4, 2, 50, Activation::tanh);
+  Rng rng(4);
+  grow_randomly(net, 99, rng);
+  double macs = 0;  // per state
+  for (int k = 0; k < net.blocks(); ++k) macs += double(net.block_input_size(k)) * net.block_size();
+  for (int states : {16, 1}) {
+    Eigen::MatrixXf phi(net.feature_size(), states);
+    phi.topRows(4).setRandom();
+    const int rounds = states == 16 ? 40 : 200;
+    double best = 1e30;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto start = thread_cpu_clock::now();
+      for (int r = 0; r < rounds; ++r) net.complete_features(phi);
+      best = std::min(best, seconds_since(start));
+    }
+    const double rate = 2 * macs * states * rounds / best * 1e-9;
+    const std::string name = "micarl_act_n50_envs" + std::to_string(states);
+    report(name.c_str(), rate, "GFLOP/s");
+    if (fma_peak_fp32() > 0) report((name + "_of_peak").c_str(), rate / fma_peak_fp32(), "x");
+  }
 }
 
 // Seconds of one iterate() (collection, block, 64 epochs, merge) for CartPole, n = 10.
@@ -112,6 +142,7 @@ void cartpole_iterations() {
 
 void micarl() {
   sgemm();
+  acting_n50();
   training_n50();
   cartpole_iterations();
 }

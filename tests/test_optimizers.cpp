@@ -46,7 +46,7 @@ TEST_CASE("two RMSprop steps follow torch.optim.RMSprop's formulas") {
   CHECK(p(0) == doctest::Approx(expected).epsilon(1e-6));
 }
 
-TEST_CASE("Adam's chunked pass gives the whole-vector expression's result bit for bit") {
+TEST_CASE("Adam's one-pass update gives the whole-vector formulas' result bit for bit, with the exact square root") {
   const int size = 2500;  // more than one chunk, and a partial one
   Eigen::VectorXf p = Eigen::VectorXf::LinSpaced(size, -1.0f, 1.0f), g(size);
   Eigen::ArrayXf q = p.array(), m = Eigen::ArrayXf::Zero(size), v = Eigen::ArrayXf::Zero(size);
@@ -56,12 +56,13 @@ TEST_CASE("Adam's chunked pass gives the whole-vector expression's result bit fo
   for (int t = 1; t <= 5; ++t) {
     for (int k = 0; k < size; ++k) g(k) = std::sin(0.37f * k + t);
     adam.step(p, g);
-    // The same formulas on the whole vector at once.
+    // The same formulas on the whole vector at once, with IEEE sqrt (Eigen's array sqrt is an
+    // approximation in its vector lanes).
     const float step_size = static_cast<float>(settings.lr / (1 - std::pow(settings.beta1, t)));
     const float sqrt_bc2 = static_cast<float>(std::sqrt(1 - std::pow(settings.beta2, t)));
     m = 0.9f * m + (1 - 0.9f) * g.array();
     v = 0.999f * v + (1 - 0.999f) * g.array().square();
-    q -= step_size * m / (v.sqrt() / sqrt_bc2 + 1e-8f);
+    q -= step_size * m / (v.unaryExpr([](float x) { return std::sqrt(x); }) / sqrt_bc2 + 1e-8f);
   }
   CHECK((p.array() == q).all());
   CHECK(adam.steps() == 5);

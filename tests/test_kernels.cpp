@@ -1,0 +1,170 @@
+// MicaRL's matrix kernels (src/micarl_kernels*.{hpp,cpp}) against double-precision references,
+// on random shapes that include lengths and widths that are not multiples of the tiles (16-row
+// packets, 64-row blocks, 1024-row chunks, 4 states, 6 columns), and the fused Adam step against
+// the gradient followed by Adam::update, bit for bit.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "adam.hpp"
+#include "cascade_q_network.hpp"
+#include "delta_model.hpp"
+#include "micarl_kernels.hpp"
+#include "rng.hpp"
+
+using namespace micarl;
+
+namespace {
+
+Eigen::MatrixXf random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng) {
+  Eigen::MatrixXf m(rows, cols);
+  for (auto& v : m.reshaped()) v = static_cast<float>(rng.uniform(-1, 1));
+  return m;
+}
+
+std::vector<const float*> column_pointers(const Eigen::MatrixXf& x) {
+  std::vector<const float*> p(x.cols());
+  for (Eigen::Index c = 0; c < x.cols(); ++c) p[c] = x.col(c).data();
+  return p;
+}
+
+// Shapes: (length, states, columns).
+struct Shape {
+  int length, states, columns;
+};
+const Shape kShapes[] = {{1, 1, 1},     {15, 3, 5},     {16, 4, 6},     {17, 5, 7},      {63, 7, 13},
+                         {64, 8, 12},   {65, 9, 11},    {100, 64, 52},  {1023, 6, 53},   {1024, 4, 6},
+                         {1025, 13, 2}, {2100, 17, 23}, {3000, 64, 52}, {4960, 3, 50}};
+
+}  // namespace
+
+TEST_CASE("dot_products: out[b, j] = <x_b, w_j> within float rounding of the double product, any shape and stride") {
+  Rng rng(101);
+  for (const Shape& s : kShapes) {
+    CAPTURE(s.length);
+    CAPTURE(s.states);
+    CAPTURE(s.columns);
+    const Eigen::MatrixXf x = random_matrix(s.length, s.states, rng), w = random_matrix(s.length, s.columns, rng);
+    const auto px = column_pointers(x);
+    const Eigen::MatrixXd exact = x.cast<double>().transpose() * w.cast<double>();
+    const Eigen::MatrixXd scale = x.cast<double>().cwiseAbs().transpose() * w.cast<double>().cwiseAbs();
+    // Both output layouts the package uses: states contiguous (training) and columns contiguous
+    // (the features of a round, written as rows of the store), with a stride wider than the block.
+    Eigen::MatrixXf by_state(s.states + 3, s.columns), by_column(s.columns + 2, s.states);
+    kernels::dot_products<float>(s.length, s.states, px.data(), s.columns, w.data(), s.length, by_state.data(), 1,
+                                 by_state.outerStride(), true);
+    kernels::dot_products<float>(s.length, s.states, px.data(), s.columns, w.data(), s.length, by_column.data(),
+                                 by_column.outerStride(), 1, false);
+    double worst = 0;
+    for (int b = 0; b < s.states; ++b)
+      for (int j = 0; j < s.columns; ++j) {
+        worst = std::max(worst, std::abs(by_state(b, j) - exact(b, j)) / scale(b, j));
+        CHECK(by_state(b, j) == by_column(j, b));  // the layout does not change the arithmetic
+      }
+    CHECK(worst < 1e-6 * std::sqrt(double(s.length)) + 1e-7);
+  }
+}
+
+TEST_CASE("outer_products: out[:, j] = sum_b g[b, j] x_b within float rounding of the double product") {
+  Rng rng(102);
+  for (const Shape& s : kShapes) {
+    CAPTURE(s.length);
+    CAPTURE(s.states);
+    CAPTURE(s.columns);
+    const Eigen::MatrixXf x = random_matrix(s.length, s.states, rng), g = random_matrix(s.states, s.columns, rng);
+    const auto px = column_pointers(x);
+    const Eigen::MatrixXd exact = x.cast<double>() * g.cast<double>();
+    const Eigen::MatrixXd scale = x.cast<double>().cwiseAbs() * g.cast<double>().cwiseAbs();
+    Eigen::MatrixXf out(s.length + 5, s.columns);
+    out.setConstant(7);
+    kernels::outer_products<float>(s.length, s.states, px.data(), s.columns, g.data(), s.states, out.data(),
+                                   out.outerStride());
+    const double worst = ((out.topRows(s.length).cast<double>() - exact).cwiseAbs().array() / scale.array()).maxCoeff();
+    CHECK(worst < 1e-6 * std::sqrt(double(s.states)) + 1e-7);
+    CHECK((out.bottomRows(5).array() == 7).all());  // nothing written past the rows
+  }
+}
+
+TEST_CASE("outer_products_adam is the gradient then Adam's step, bit for bit, over several steps") {
+  Rng rng(103);
+  for (const Shape& s : kShapes) {
+    CAPTURE(s.length);
+    CAPTURE(s.states);
+    CAPTURE(s.columns);
+    const Eigen::Index size = Eigen::Index(s.length) * s.columns;
+    const Eigen::MatrixXf x = random_matrix(s.length, s.states, rng);
+    const auto px = column_pointers(x);
+    Eigen::VectorXf p_fused = random_matrix(size, 1, rng), p_plain = p_fused, grad(size);
+    Adam fused(size), plain(size);
+    for (int step = 0; step < 3; ++step) {
+      const Eigen::MatrixXf g = random_matrix(s.states, s.columns, rng) * 1e-2f;
+      const AdamStep c = fused.begin_step();
+      if constexpr (kernels::kHandKernels) {
+        kernels::outer_products_adam(s.length, s.states, px.data(), s.columns, g.data(), s.states, c, p_fused.data(),
+                                     fused.first_moment(), fused.second_moment(), s.length);
+      } else {
+        kernels::outer_products<float>(s.length, s.states, px.data(), s.columns, g.data(), s.states, grad.data(), s.length);
+        fused.update(c, p_fused.data(), grad.data(), 0, size);
+      }
+      kernels::outer_products<float>(s.length, s.states, px.data(), s.columns, g.data(), s.states, grad.data(), s.length);
+      plain.step(p_plain, grad);
+    }
+    CHECK((p_fused.array() == p_plain.array()).all());
+    CHECK(p_fused.allFinite());
+  }
+}
+
+TEST_CASE("DeltaModel::train_step equals loss_and_gradient then Adam::step, bit for bit") {
+  Rng rng(104);
+  for (int n : {3, 10, 50}) {
+    CAPTURE(n);
+    const int d = 96, actions = 3, batch = 24;
+    DeltaModel<float> model(d, n, actions, Activation::tanh);
+    Eigen::VectorXf theta = random_matrix(model.parameter_count(), 1, rng) * 0.1f, theta_plain = theta;
+    Eigen::VectorXf grad(theta.size()), grad_plain(theta.size());
+    const Eigen::MatrixXf x = random_matrix(d, batch, rng);
+    const auto px = column_pointers(x);
+    std::vector<int> a(batch);
+    Eigen::VectorXf t(batch);
+    for (int j = 0; j < batch; ++j) a[j] = rng.uniform_int(actions), t[j] = static_cast<float>(rng.uniform(-1, 1));
+    Adam adam(theta.size()), adam_plain(theta.size());
+    for (int step = 0; step < 3; ++step) {
+      const float loss = model.train_step(theta.data(), px.data(), batch, a.data(), t.data(), grad.data(), adam);
+      const float loss_plain =
+          model.loss_and_gradient(theta_plain.data(), px.data(), batch, a.data(), t.data(), grad_plain.data());
+      adam_plain.step(theta_plain, grad_plain);
+      CHECK(loss == loss_plain);
+    }
+    CHECK((theta.array() == theta_plain.array()).all());
+  }
+}
+
+TEST_CASE("a state's features do not depend on the other states of its batch (one pass for K copies = K passes for one)") {
+  CascadeQNetwork net(6, 3, 50, Activation::tanh);
+  Rng rng(105);
+  for (int k = 0; k < 12; ++k) {
+    const int d = net.feature_size();
+    net.add_block(random_matrix(d, 50, rng) * (1 / std::sqrt(float(d))), random_matrix(50, 1, rng) * 0.1f);
+  }
+  const Eigen::MatrixXf states = random_matrix(6, 16, rng);
+  Eigen::MatrixXf together(net.feature_size(), 16);
+  net.features(states, together);
+  // The double-precision cascade, with std::tanh (Eigen's float tanh differs from it by ~1e-7).
+  Eigen::MatrixXd exact(net.feature_size(), 16);
+  exact.topRows(6) = states.cast<double>();
+  for (int k = 0; k < net.blocks(); ++k) {
+    const int d = net.block_input_size(k);
+    exact.middleRows(d, 50) = ((net.block_weights_t(k).cast<double>().transpose() * exact.topRows(d)).colwise() +
+                               net.block_bias(k).cast<double>()).array().tanh().matrix();
+  }
+  CHECK((together.cast<double>() - exact).cwiseAbs().maxCoeff() < 1e-5);
+  for (int j = 0; j < 16; ++j) {
+    Eigen::MatrixXf alone(net.feature_size(), 1);
+    net.features(states.col(j), alone);
+    if constexpr (kernels::kHandKernels)
+      CHECK((alone.col(0).array() == together.col(j).array()).all());
+    else
+      CHECK((alone.col(0) - together.col(j)).cwiseAbs().maxCoeff() < 1e-5f);
+  }
+}
