@@ -38,6 +38,7 @@ help:
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
+	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/"
@@ -109,6 +110,12 @@ reproduce: deps
 	@$(MAKE) --no-print-directory claims
 
 runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+
+# The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
+# five seeds each (the fp32 side is the paper's configuration itself).
+PRECISION_CONFIGS := micarl-CartPole-v1-n10-eta0.1 micarl-Acrobot-v1-n50-eta1
+.PHONY: ablation-precision
+ablation-precision: $(call means_of,$(PRECISION_CONFIGS) $(PRECISION_CONFIGS:%=%-bf16))
 
 # The sweep (Sec. 5): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv, settings from the name.
 SWEEP_N   := 10 20 50

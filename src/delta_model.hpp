@@ -16,10 +16,12 @@
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
 #include "adam.hpp"
+#include "bf16.hpp"
 #include "cascade_q_network.hpp"
 #include "micarl_kernels.hpp"
 
@@ -112,6 +114,47 @@ class DeltaModel {
     return loss_and_gradient(theta, columns_.data(), static_cast<int>(x.cols()), actions, targets, grad);
   }
 
+  // --- --precision bf16 (float only): the products read bf16 columns of the old features
+  // (rows padded with zeros to a multiple of 32) and F rounded to bf16 (weights_bf16(), same
+  // padding), accumulating in float; theta, the heads and Adam stay float. ---
+  Eigen::Index rows_bf16() const { return (Eigen::Index(d_) + 31) / 32 * 32; }
+  const bf16* weights_bf16() const { return f_bf16_.data(); }
+  // F_bf16 <- bf16(F) (after theta was set other than by train_step_bf16).
+  void round_weights(const Scalar* theta) {
+    const Eigen::Index rows = rows_bf16();
+    f_bf16_.assign(static_cast<std::size_t>(rows) * (n_ + a_), 0);
+    for (int j = 0; j < n_ + a_; ++j) to_bf16(theta + Eigen::Index(j) * d_, f_bf16_.data() + j * rows, d_);
+  }
+  // delta(s, .) (A x m) of the states x[0..m).
+  void values_bf16(const Scalar* theta, const bf16* const* x, int m, Eigen::Ref<Matrix> out) {
+    static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
+#ifdef MICARL_BF16_KERNELS
+    z_.resize(m, n_ + a_);
+    kernels::dot_products_bf16(d_, m, x, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, m);
+    forward_heads(theta);
+    out = z_.rightCols(a_).transpose();
+#else
+    throw std::logic_error("this binary has no bf16 kernels");
+#endif
+  }
+  // train_step with bf16 products; F_bf16 follows theta.
+  Scalar train_step_bf16(Scalar* theta, const bf16* const* x, int b, const int* actions, const Scalar* targets,
+                         Scalar* grad, Adam& adam) {
+    static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
+#ifdef MICARL_BF16_KERNELS
+    z_.resize(b, n_ + a_);
+    kernels::dot_products_bf16(d_, b, x, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, b);
+    const Scalar loss = head_gradient(theta, b, actions, targets, grad);
+    const AdamStep step = adam.begin_step();
+    kernels::outer_products_adam_bf16(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment(),
+                                      adam.second_moment(), d_, f_bf16_.data(), rows_bf16());
+    adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
+    return loss;
+#else
+    throw std::logic_error("this binary has no bf16 kernels");
+#endif
+  }
+
   // Below this many trainable columns (n + A) the portable products use the kernels of
   // micarl_kernels.hpp; above, Eigen's general product (which is then the faster one). The
   // AVX-512 kernels are used for every width.
@@ -141,6 +184,11 @@ class DeltaModel {
       zt_.noalias() = fused(theta).transpose() * x_;
       z_ = zt_.transpose();
     }
+    return head_gradient(theta, b, actions, targets, grad);
+  }
+
+  // From z_ = X^T F of a minibatch: the heads, the loss and its gradient down to g_.
+  Scalar head_gradient(const Scalar* theta, int b, const int* actions, const Scalar* targets, Scalar* grad) {
     forward_heads(theta);
     auto h = z_.leftCols(n_);
     auto dz = z_.rightCols(a_);                                        // delta(s_j, .) on row j
@@ -191,6 +239,7 @@ class DeltaModel {
   Activation activation_ = Activation::tanh;
   Matrix z_, zt_, g_, x_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
   std::vector<const Scalar*> columns_;
+  std::vector<bf16> f_bf16_;  // F rounded to bf16 (--precision bf16)
 };
 
 }  // namespace micarl

@@ -203,7 +203,28 @@ void MicaRL::add_block() {
   }
 }
 
+void MicaRL::round_store() {
+  store_bf16_rows_ = model_.rows_bf16();
+  store_bf16_.resize(static_cast<std::size_t>(store_bf16_rows_) * state_count_);
+  for (int c = 0; c < state_count_; ++c) {
+    bf16* column = store_bf16_.data() + c * store_bf16_rows_;
+    to_bf16(store_.data() + c * store_rows_, column, store_rows_);
+    std::fill(column + store_rows_, column + store_bf16_rows_, bf16(0));
+  }
+  model_.round_weights(theta_.data());
+}
+
 void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
+  if (settings_.bf16) {  // groups of 64 states, as for float below
+    std::vector<const bf16*>& columns = batch_columns_bf16_;
+    for (int first = 0; first < state_count_; first += 64) {
+      const int count = std::min(64, state_count_ - first);
+      columns.resize(count);
+      for (int j = 0; j < count; ++j) columns[j] = column_bf16(first + j);
+      model_.values_bf16(theta_.data(), columns.data(), count, out.middleCols(first, count));
+    }
+    return;
+  }
   // States per product: with the AVX-512 kernels, 64 (a chunk of rows of 64 columns stays in the
   // second-level cache while every weight column reads it, so the store streams from memory
   // once); for Eigen's product, 512 (keeps the workspace small).
@@ -231,6 +252,10 @@ double MicaRL::fit_delta() {
   batch_targets_.resize(batch);
   targets_.resize(count);
   delta_.resize(network_.action_count(), state_count_);
+  if (settings_.bf16) {
+    round_store();
+    batch_columns_bf16_.resize(batch);
+  }
   double last_loss = 0;
   for (int epoch = 1; epoch <= settings_.epochs; ++epoch) {
     // Alg. 1, targets (Eq. 4) for every transition with delta^{e-1} (delta^0 = 0).
@@ -249,11 +274,16 @@ double MicaRL::fit_delta() {
       for (int j = 0; j < batch; ++j) {
         const int t = order_[m * batch + j];
         batch_columns_[j] = store_.data() + transitions_.state[t] * store_rows_;  // old features: computed once
+        if (settings_.bf16) batch_columns_bf16_[j] = column_bf16(transitions_.state[t]);
         batch_actions_[j] = transitions_.action[t];
         batch_targets_[j] = targets_[t];
       }
-      total += model_.train_step(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
-                                 batch_targets_.data(), grad_.data(), adam_);
+      if (settings_.bf16)
+        total += model_.train_step_bf16(theta_.data(), batch_columns_bf16_.data(), batch, batch_actions_.data(),
+                                        batch_targets_.data(), grad_.data(), adam_);
+      else
+        total += model_.train_step(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
+                                   batch_targets_.data(), grad_.data(), adam_);
     }
     last_loss = batches ? total / batches : 0;
     if (!std::isfinite(last_loss))
@@ -345,7 +375,11 @@ void add_micarl_options(po::options_description& o) {
       ("envs", po::value<int>()->default_value(d.envs),
        "K environment copies stepped together during collection, so that choosing their actions is one "
        "batched product (1: one environment, the authors' sampling; with 16 each copy still makes 625 "
-       "steps per iteration, more than an episode's 500)");
+       "steps per iteration, more than an episode's 500)")
+      ("precision", po::value<std::string>()->default_value("fp32"),
+       "fp32|bf16: the inputs of training's products (feature store, block and delta weights) as float, or "
+       "rounded to bfloat16 with float sums (master weights, heads, Adam and acting stay float; needs a CPU "
+       "with AVX512_BF16)");
 }
 
 void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
@@ -394,6 +428,13 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
   if (!(s.gamma >= 0 && s.gamma <= 1)) throw ConfigError("--gamma must be in [0, 1] (got " + std::to_string(s.gamma) + ")");
   if (s.batch > s.samples) throw ConfigError("--batch must not exceed --samples");
   if (s.envs > s.samples) throw ConfigError("--envs must not exceed --samples");
+  const std::string precision = vm["precision"].as<std::string>();
+  if (precision != "fp32" && precision != "bf16")
+    throw ConfigError("--precision must be fp32 or bf16 (got '" + precision + "')");
+  s.bf16 = precision == "bf16";
+  if (s.bf16 && !kBf16Kernels)
+    throw ConfigError("--precision bf16 needs the bf16 kernels: this binary was built for a CPU without "
+                      "AVX512_BF16 (use fp32, or build with -march for a CPU that has it)");
   try {
     s.activation = parse_activation(vm["activation"].as<std::string>());
   } catch (const std::invalid_argument& e) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adam.hpp"
+#include "bf16.hpp"
 #include "algorithms.hpp"
 #include "cascade_q_network.hpp"
 #include "delta_model.hpp"
@@ -34,6 +35,7 @@ struct MicaRLSettings {
   double gamma = 0.99;       // discount
   Activation activation = Activation::tanh;
   int envs = 16;             // K environment copies stepped together (1: the paper's sampling)
+  bool bf16 = false;         // --precision bf16: training's products on bf16 inputs (float sums)
 };
 
 // The iteration's transitions (s, a, r, s', a', terminated). States are column indices into the
@@ -155,6 +157,14 @@ class MicaRL {
   std::vector<const float*> batch_columns_;
   Eigen::VectorXf batch_targets_;
   Eigen::MatrixXf chunk_out_;
+
+  // --precision bf16: the store's columns as bf16, rows padded with zeros to a multiple of 32
+  // (converted once per iteration, after the new block's initialisation has read the floats).
+  void round_store();
+  std::vector<bf16> store_bf16_;
+  Eigen::Index store_bf16_rows_ = 0;
+  std::vector<const bf16*> batch_columns_bf16_;
+  const bf16* column_bf16(int state) const { return store_bf16_.data() + state * store_bf16_rows_; }
 };
 
 // The registry entry: `--algo micarl`.

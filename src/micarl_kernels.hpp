@@ -172,3 +172,26 @@ constexpr bool kHandKernels = false;
 #endif
 
 }  // namespace micarl::kernels
+
+// ---------------------------------------------------------------------------------------------
+// The bf16 products of --precision bf16 (micarl_kernels_avx512.cpp, on CPUs with AVX512_BF16):
+// the same products on bf16 columns (the feature store converted once per iteration, the
+// trainable weights rounded at every step), accumulated in float by VDPBF16PS.
+#include "bf16.hpp"
+
+namespace micarl::kernels {
+#ifdef MICARL_BF16_KERNELS
+// out[b*sb + j*sj] = sum_r x[b][r] * w[j*ldw + r], r < length, as floats.
+void dot_products_bf16(Eigen::Index length, int count_x, const bf16* const* x, int count_w, const bf16* w,
+                       Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj);
+// out[r + j*ldo] = sum_b x[b][r] * bf16(g[b + j*ldg]), r < length. `length` is a multiple of 16
+// and every column x[b] is readable (zero) up to the next multiple of 32.
+void outer_products_bf16(Eigen::Index length, int count_x, const bf16* const* x, int count_g, const float* g,
+                         Eigen::Index ldg, float* out, Eigen::Index ldo);
+// The same gradient, then Adam's step on p, m, v (float, leading dimension ld) and the new p
+// rounded into p_bf16 (leading dimension ld_bf16).
+void outer_products_adam_bf16(Eigen::Index length, int count_x, const bf16* const* x, int count_g, const float* g,
+                              Eigen::Index ldg, const AdamStep& step, float* p, float* m, float* v, Eigen::Index ld,
+                              bf16* p_bf16, Eigen::Index ld_bf16);
+#endif
+}  // namespace micarl::kernels

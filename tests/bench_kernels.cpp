@@ -133,6 +133,14 @@ void products() {
     }
   });
   report_rate("kernel_gradient_adam_minibatch", flops, t_fused);
+  Eigen::VectorXf pflat = f.reshaped(), gflat = grad.reshaped();
+  const double t_adam = best_of_three([&] {
+    for (int k = 0; k < batches; ++k) {
+      const AdamStep step = adam.begin_step();
+      adam.update(step, pflat.data(), gflat.data(), 0, pflat.size());
+    }
+  });
+  report("adam_step_n50", t_adam / batches * 1e6, "us");
 #endif
   // The targets' pass: every stored state, in groups of 64 contiguous columns.
   Eigen::MatrixXf all(states, columns);
@@ -143,6 +151,41 @@ void products() {
     }
   });
   report_rate("kernel_targets_pass", 2.0 * d * columns * (states / batch * batch), t_targets);
+
+#ifdef MICARL_BF16_KERNELS
+  // The same products on bf16 copies of the store and of F (--precision bf16).
+  std::vector<bf16> store16(std::size_t(d) * states), f16(std::size_t(d) * columns);
+  to_bf16(store.data(), store16.data(), store.size());
+  to_bf16(f.data(), f16.data(), f.size());
+  std::vector<std::vector<const bf16*>> minibatches16(batches, std::vector<const bf16*>(batch));
+  for (int k = 0; k < batches; ++k)
+    for (int j = 0; j < batch; ++j)
+      minibatches16[k][j] = store16.data() + (minibatches[k][j] - store.data());
+  const double t_dot16 = best_of_three([&] {
+    for (auto& mb : minibatches16) kernels::dot_products_bf16(d, batch, mb.data(), columns, f16.data(), d, z.data(), 1, batch);
+  });
+  report_rate("kernel_forward_minibatch_bf16", flops, t_dot16);
+  const double t_outer16 = best_of_three([&] {
+    for (auto& mb : minibatches16) kernels::outer_products_bf16(d, batch, mb.data(), columns, g.data(), batch, grad.data(), d);
+  });
+  report_rate("kernel_gradient_minibatch_bf16", flops, t_outer16);
+  const double t_fused16 = best_of_three([&] {
+    for (auto& mb : minibatches16) {
+      const AdamStep step = adam.begin_step();
+      kernels::outer_products_adam_bf16(d, batch, mb.data(), columns, g.data(), batch, step, f.data(),
+                                        adam.first_moment(), adam.second_moment(), d, f16.data(), d);
+    }
+  });
+  report_rate("kernel_gradient_adam_minibatch_bf16", flops, t_fused16);
+  std::vector<const bf16*> x16(batch);
+  const double t_targets16 = best_of_three([&] {
+    for (int first = 0; first + batch <= states; first += batch) {
+      for (int j = 0; j < batch; ++j) x16[j] = store16.data() + std::size_t(first + j) * d;
+      kernels::dot_products_bf16(d, batch, x16.data(), columns, f16.data(), d, all.data() + first, 1, states);
+    }
+  });
+  report_rate("kernel_targets_pass_bf16", 2.0 * d * columns * (states / batch * batch), t_targets16);
+#endif
 }
 
 }  // namespace

@@ -55,42 +55,52 @@ void sgemm() {
 // [block; delta head] over the old features for every minibatch state, the new units' part of
 // the head, and (from the second epoch on) the targets' pass over every stored state.
 void training_n50() {
-  MicaRLSettings s;
-  s.block_size = 50;
-  s.epochs = 4;
-  MicaRL agent("CartPole-v1", s, 1);
-  Rng rng(2);
-  grow_randomly(agent.mutable_network(), 99, rng);
-  const CascadeQNetwork& net = agent.network();
-  const double d = net.feature_size(), n = s.block_size, a = net.action_count();
+  double fp32_rate = 0;
+  for (bool bf16 : {false, true}) {
+    if (bf16 && !kBf16Kernels) break;
+    MicaRLSettings s;
+    s.block_size = 50;
+    s.epochs = 4;
+    s.bf16 = bf16;
+    MicaRL agent("CartPole-v1", s, 1);
+    Rng rng(2);
+    grow_randomly(agent.mutable_network(), 99, rng);
+    const CascadeQNetwork& net = agent.network();
+    const double d = net.feature_size(), n = s.block_size, a = net.action_count();
 
-  auto start = thread_cpu_clock::now();
-  agent.collect_transitions();
-  const double collect_seconds = seconds_since(start);
-  double cascade = 0;  // multiply-adds of the cascade and the sum head per state
-  for (int k = 0; k < net.blocks(); ++k) cascade += double(net.block_input_size(k)) * n;
-  cascade += d * a;
-  const double collect_rate = 2 * cascade * agent.state_count() / collect_seconds * 1e-9;
-  report("micarl_collect_n50_gflops", collect_rate, "GFLOP/s");
-  if (fma_peak_fp32() > 0) report("micarl_collect_n50_of_peak", collect_rate / fma_peak_fp32(), "x");
+    auto start = thread_cpu_clock::now();
+    agent.collect_transitions();
+    const double collect_seconds = seconds_since(start);
+    if (!bf16) {  // acting is float in both precisions
+      double cascade = 0;  // multiply-adds of the cascade and the sum head per state
+      for (int k = 0; k < net.blocks(); ++k) cascade += double(net.block_input_size(k)) * n;
+      cascade += d * a;
+      const double collect_rate = 2 * cascade * agent.state_count() / collect_seconds * 1e-9;
+      report("micarl_collect_n50_gflops", collect_rate, "GFLOP/s");
+      if (fma_peak_fp32() > 0) report("micarl_collect_n50_of_peak", collect_rate / fma_peak_fp32(), "x");
+    }
 
-  double fit_seconds = 1e30;  // the best of three (the machine may be shared)
-  for (int rep = 0; rep < 3; ++rep) {
-    agent.add_block();  // a fresh block and delta head each time
-    start = thread_cpu_clock::now();
-    agent.fit_delta();
-    fit_seconds = std::min(fit_seconds, seconds_since(start));
+    double fit_seconds = 1e30;  // the best of three (the machine may be shared)
+    for (int rep = 0; rep < 3; ++rep) {
+      agent.add_block();  // a fresh block and delta head each time
+      start = thread_cpu_clock::now();
+      agent.fit_delta();
+      fit_seconds = std::min(fit_seconds, seconds_since(start));
+    }
+    const double batches = s.samples / s.batch;
+    const double per_state_minibatch = 2 * d * (n + a) + 3 * a * n;  // forward + weight gradient
+    const double per_state_targets = d * (n + a) + a * n;
+    const double macs = s.epochs * batches * s.batch * per_state_minibatch +
+                        (s.epochs - 1) * double(agent.state_count()) * per_state_targets;
+    const double rate = 2 * macs / fit_seconds * 1e-9;
+    const std::string name = bf16 ? "micarl_train_n50_bf16" : "micarl_train_n50";
+    report((name + "_gflops").c_str(), rate, "GFLOP/s");
+    if (fma_peak_fp32() > 0) report((name + "_of_peak").c_str(), rate / fma_peak_fp32(), "x");
+    if (bf16) report("micarl_train_n50_bf16_over_fp32", rate / fp32_rate, "x");
+    report((name + "_epoch").c_str(), fit_seconds / s.epochs, "s");
+    if (!bf16) report("micarl_n50_peak_rss", peak_rss_mb(), "MB");
+    fp32_rate = rate;
   }
-  const double batches = s.samples / s.batch;
-  const double per_state_minibatch = 2 * d * (n + a) + 3 * a * n;  // forward + weight gradient
-  const double per_state_targets = d * (n + a) + a * n;
-  const double macs = s.epochs * batches * s.batch * per_state_minibatch +
-                      (s.epochs - 1) * double(agent.state_count()) * per_state_targets;
-  const double train_rate = 2 * macs / fit_seconds * 1e-9;
-  report("micarl_train_n50_gflops", train_rate, "GFLOP/s");
-  if (fma_peak_fp32() > 0) report("micarl_train_n50_of_peak", train_rate / fma_peak_fp32(), "x");
-  report("micarl_train_n50_epoch", fit_seconds / s.epochs, "s");
-  report("micarl_n50_peak_rss", peak_rss_mb(), "MB");
 }
 
 // Acting: one round of collection (the K = 16 copies' new states through the cascade of 99 frozen

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "bf16.hpp"
+
 namespace fs = std::filesystem;
 
 TEST_CASE("every configuration in configs/ runs (shortened)") {
@@ -23,6 +25,9 @@ TEST_CASE("every configuration in configs/ runs (shortened)") {
     else
       FAIL("configs/" << name << " is not a known kind of configuration");
     if (name.rfind("a2c-", 0) == 0) shorten = "--steps 6000 --row-steps 6000 --eval-interval 6000";
+    // A binary built for a CPU without AVX512_BF16 refuses --precision bf16 (exit 2, a clear
+    // message): the bf16 configurations run only where they can.
+    if (name.find("-bf16.ini") != std::string::npos && !micarl::kBf16Kernels) continue;
     const std::string command = "build/micarl train --quiet --eval-episodes 1 --config configs/" + name + " " + shorten +
                                 " --out build/test_config_run.csv > build/test_config_run.log 2>&1";
     INFO(command);

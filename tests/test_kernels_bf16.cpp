@@ -1,0 +1,168 @@
+// --precision bf16: the conversion, the bf16 kernels against double references of the rounded
+// inputs, the fused Adam step against its parts bit for bit, and bf16 training against float.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "adam.hpp"
+#include "bf16.hpp"
+#include "delta_model.hpp"
+#include "micarl.hpp"
+#include "micarl_kernels.hpp"
+#include "rng.hpp"
+
+using namespace micarl;
+
+namespace {
+
+// A column-major matrix of bf16 values (rows padded with zeros to `stride`) and its float value.
+struct Bf16Matrix {
+  Eigen::Index rows, cols, stride;
+  std::vector<bf16> data;
+  Eigen::MatrixXd exact;  // the rounded values, in double
+  Bf16Matrix(Eigen::Index r, Eigen::Index c, Rng& rng) : rows(r), cols(c), stride((r + 31) / 32 * 32) {
+    data.assign(static_cast<std::size_t>(stride * c), 0);
+    exact.resize(r, c);
+    for (Eigen::Index j = 0; j < c; ++j)
+      for (Eigen::Index i = 0; i < r; ++i) {
+        const bf16 h = to_bf16(static_cast<float>(rng.uniform(-1, 1)));
+        data[j * stride + i] = h;
+        exact(i, j) = from_bf16(h);
+      }
+  }
+  const bf16* col(Eigen::Index j) const { return data.data() + j * stride; }
+  std::vector<const bf16*> pointers() const {
+    std::vector<const bf16*> p(cols);
+    for (Eigen::Index j = 0; j < cols; ++j) p[j] = col(j);
+    return p;
+  }
+};
+
+struct Shape {
+  int length, states, columns;
+};
+
+}  // namespace
+
+TEST_CASE("to_bf16 rounds to nearest even, as the vector instruction does, on every kind of float") {
+  CHECK(to_bf16(1.0f) == 0x3f80);
+  CHECK(from_bf16(to_bf16(1.0f + 1.0f / 256)) == 1.0f);           // a tie: to the even 1.0
+  CHECK(from_bf16(to_bf16(1.0f + 3.0f / 256)) == 1.0f + 1.0f / 64);  // a tie: to the even 1 + 2^-6
+  CHECK(from_bf16(to_bf16(-2.5f)) == -2.5f);
+  std::vector<float> values = {0.0f, -0.0f, 1e-40f, -1e-40f, std::numeric_limits<float>::min(),
+                               std::numeric_limits<float>::max(), std::numeric_limits<float>::infinity(),
+                               -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()};
+  Rng rng(201);
+  for (int k = 0; k < 5000; ++k) values.push_back(static_cast<float>(rng.uniform(-1, 1) * std::pow(10.0, rng.uniform(-30, 30))));
+  std::vector<bf16> vector_result(values.size());
+  to_bf16(values.data(), vector_result.data(), static_cast<Eigen::Index>(values.size()));
+  int differ = 0;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (std::isnan(values[k])) {
+      CHECK(std::isnan(from_bf16(vector_result[k])));
+      CHECK(std::isnan(from_bf16(to_bf16(values[k]))));
+      continue;
+    }
+    differ += vector_result[k] != to_bf16(values[k]);
+    // Within half a unit in the last place of bf16 (2^-8 relative), or flushed denormals.
+    if (std::abs(values[k]) >= std::numeric_limits<float>::min() && std::isfinite(values[k]) &&
+        std::abs(values[k]) < 1e38f)
+      CHECK(std::abs(from_bf16(to_bf16(values[k])) - values[k]) <= std::abs(values[k]) * (1.0f / 256));
+  }
+  CHECK(differ == 0);
+}
+
+#ifdef MICARL_BF16_KERNELS
+
+TEST_CASE("dot_products_bf16: float sums of the bf16 inputs, any shape") {
+  Rng rng(202);
+  for (const Shape& s : {Shape{1, 1, 1}, Shape{31, 3, 5}, Shape{32, 4, 6}, Shape{33, 5, 7}, Shape{100, 64, 52},
+                         Shape{2047, 6, 53}, Shape{2048, 4, 6}, Shape{2049, 13, 2}, Shape{4960, 9, 50}}) {
+    CAPTURE(s.length);
+    CAPTURE(s.states);
+    CAPTURE(s.columns);
+    const Bf16Matrix x(s.length, s.states, rng), w(s.length, s.columns, rng);
+    const auto px = x.pointers();
+    Eigen::MatrixXf out(s.states, s.columns);
+    kernels::dot_products_bf16(s.length, s.states, px.data(), s.columns, w.data.data(), w.stride, out.data(), 1,
+                               s.states);
+    const Eigen::MatrixXd exact = x.exact.transpose() * w.exact;
+    const Eigen::MatrixXd scale = x.exact.cwiseAbs().transpose() * w.exact.cwiseAbs();
+    const double worst = ((out.cast<double>() - exact).cwiseAbs().array() / scale.array()).maxCoeff();
+    CHECK(worst < 1e-6 * std::sqrt(double(s.length)) + 1e-7);
+  }
+}
+
+TEST_CASE("outer_products_bf16: float sums over the states (odd counts too) of bf16 inputs") {
+  Rng rng(203);
+  for (const Shape& s : {Shape{16, 1, 1}, Shape{32, 3, 5}, Shape{48, 4, 6}, Shape{64, 5, 7}, Shape{80, 64, 52},
+                         Shape{1008, 7, 13}, Shape{4960, 64, 53}}) {
+    CAPTURE(s.length);
+    CAPTURE(s.states);
+    CAPTURE(s.columns);
+    const Bf16Matrix x(s.length, s.states, rng);
+    const auto px = x.pointers();
+    Eigen::MatrixXf g(s.states, s.columns);
+    for (auto& v : g.reshaped()) v = static_cast<float>(rng.uniform(-1, 1));
+    Eigen::MatrixXd g_rounded(s.states, s.columns);
+    for (Eigen::Index k = 0; k < g.size(); ++k) g_rounded.data()[k] = from_bf16(to_bf16(g.data()[k]));
+    Eigen::MatrixXf out(s.length + 16, s.columns);
+    out.setConstant(7);
+    kernels::outer_products_bf16(s.length, s.states, px.data(), s.columns, g.data(), s.states, out.data(),
+                                 out.outerStride());
+    const Eigen::MatrixXd exact = x.exact * g_rounded, scale = x.exact.cwiseAbs() * g_rounded.cwiseAbs();
+    const double worst = ((out.topRows(s.length).cast<double>() - exact).cwiseAbs().array() / scale.array()).maxCoeff();
+    CHECK(worst < 1e-6 * std::sqrt(double(s.states)) + 1e-7);
+    CHECK((out.bottomRows(16).array() == 7).all());
+  }
+}
+
+TEST_CASE("outer_products_adam_bf16 is the bf16 gradient, Adam's step and the rounded copy, bit for bit") {
+  Rng rng(204);
+  for (const Shape& s : {Shape{32, 3, 5}, Shape{80, 64, 52}, Shape{1008, 7, 13}}) {
+    CAPTURE(s.length);
+    const Bf16Matrix x(s.length, s.states, rng);
+    const auto px = x.pointers();
+    const Eigen::Index size = Eigen::Index(s.length) * s.columns, stride16 = (s.length + 31) / 32 * 32;
+    Eigen::VectorXf p(size), q(size), grad(size);
+    for (auto& v : p) v = static_cast<float>(rng.uniform(-1, 1));
+    q = p;
+    std::vector<bf16> p16(static_cast<std::size_t>(stride16 * s.columns), 0);
+    Adam fused(size), plain(size);
+    for (int step = 0; step < 3; ++step) {
+      Eigen::MatrixXf g(s.states, s.columns);
+      for (auto& v : g.reshaped()) v = static_cast<float>(rng.uniform(-1e-2, 1e-2));
+      const AdamStep c = fused.begin_step();
+      kernels::outer_products_adam_bf16(s.length, s.states, px.data(), s.columns, g.data(), s.states, c, p.data(),
+                                        fused.first_moment(), fused.second_moment(), s.length, p16.data(), stride16);
+      kernels::outer_products_bf16(s.length, s.states, px.data(), s.columns, g.data(), s.states, grad.data(), s.length);
+      plain.step(q, grad);
+    }
+    CHECK((p.array() == q.array()).all());
+    for (int j = 0; j < s.columns; ++j)
+      for (int r = 0; r < s.length; ++r) CHECK(p16[j * stride16 + r] == to_bf16(q[j * s.length + r]));
+  }
+}
+
+TEST_CASE("bf16 training follows float training: a CartPole run learns, losses within bf16's precision") {
+  MicaRLSettings s;  // the paper's settings, 12 iterations, as the float test
+  s.bf16 = true;
+  MicaRL agent("CartPole-v1", s, 1);
+  MicaRLSettings f;
+  MicaRL reference("CartPole-v1", f, 1);
+  double last = 0;
+  for (int i = 0; i < 12; ++i) last = agent.iterate().reward;
+  CHECK(last > 200);
+  // One iteration from the same start: the first epoch's targets are the same (delta^0 = 0), so
+  // the first losses differ only by the rounding of the products' inputs.
+  MicaRL a("CartPole-v1", s, 7), b("CartPole-v1", f, 7);
+  const IterationResult ra = a.iterate(), rb = b.iterate();
+  CHECK(ra.steps == rb.steps);
+  CHECK(ra.reward == rb.reward);  // pi_1 is uniform in both: the same episodes
+  CHECK(std::abs(ra.loss - rb.loss) < 0.05 * rb.loss);
+  CHECK(std::abs(ra.entropy - rb.entropy) < 0.05);
+}
+
+#endif  // MICARL_BF16_KERNELS
