@@ -14,7 +14,14 @@ CXXFLAGS ?= -std=c++17 -O3 -march=native -ffp-contract=off -fno-math-errno -DNDE
 CPPFLAGS += -Isrc -Ienvs -isystem /usr/include/eigen3 -MMD -MP
 LDLIBS   += -lboost_program_options
 
+# PORTABLE=1 builds (into build-portable/) with the portable kernels of src/micarl_kernels.hpp
+# instead of the AVX-512 ones, as on a machine without AVX-512: `make test PORTABLE=1` tests them.
+ifeq ($(PORTABLE),1)
+BUILD    := build-portable
+CPPFLAGS += -DMICARL_PORTABLE_KERNELS
+else
 BUILD    := build
+endif
 LIB_SRC  := $(filter-out src/main.cpp,$(wildcard src/*.cpp)) $(wildcard envs/*.cpp)
 TEST_SRC := $(wildcard tests/test_*.cpp)
 LIB_OBJ  := $(LIB_SRC:%.cpp=$(BUILD)/obj/%.o)
@@ -23,7 +30,7 @@ TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/obj/%.o)
 # Debian packages the project needs; `make deps` installs the missing ones (sudo if not root).
 DEBIAN_PACKAGES := g++ make libeigen3-dev libboost-program-options-dev doctest-dev gnuplot-nox
 
-.PHONY: all deps test bench help clean
+.PHONY: all deps test test-portable bench help clean
 .DEFAULT_GOAL := all
 .SECONDEXPANSION:
 
@@ -33,6 +40,7 @@ all: deps
 help:
 	@echo "make               build build/micarl (installs missing Debian packages first)"
 	@echo "make test          build and run the test suite (doctest)"
+	@echo "make test-portable the numerical tests on the portable (non-AVX-512) kernels, in build-portable/"
 	@echo "make bench         single-thread speed figures, one 'bench: NAME VALUE UNIT' line each"
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
@@ -73,6 +81,15 @@ test: deps
 	@set -o pipefail; $(BUILD)/tests | tee $(BUILD)/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
 	       END { printf "tests: %d passed, %d failed\n", p, f }' $(BUILD)/tests.log; exit $$status
+
+# The portable kernels (as on a machine without AVX-512), tested in-process: the kernels, MicaRL's
+# mathematics and the optimizers (the command-line tests exercise build/micarl, not this build).
+test-portable: deps
+	@$(MAKE) --no-print-directory PORTABLE=1 build-portable/tests
+	@set -o pipefail; build-portable/tests -sf='*test_kernels*,*test_micarl.cpp,*test_optimizers*' \
+	  | tee build-portable/tests.log; status=$$?; \
+	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
+	       END { printf "portable kernels: %d passed, %d failed\n", p, f }' build-portable/tests.log; exit $$status
 
 bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/bench
@@ -159,6 +176,6 @@ figures/%.png:
 	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'" figures/$*.gp
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf build build-portable
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

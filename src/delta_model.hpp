@@ -91,19 +91,20 @@ class DeltaModel {
   // is the same bit for bit as loss_and_gradient followed by adam.step (tests/test_kernels.cpp).
   Scalar train_step(Scalar* theta, const Scalar* const* x, int b, const int* actions, const Scalar* targets,
                     Scalar* grad, Adam& adam) {
-    if constexpr (std::is_same_v<Scalar, float> && kernels::kHandKernels) {
+#ifdef MICARL_AVX512_KERNELS
+    if constexpr (std::is_same_v<Scalar, float>) {
       const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
       const AdamStep step = adam.begin_step();
       kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment(),
                                    adam.second_moment(), d_);
       adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
       return loss;
-    } else {
-      const Scalar loss = loss_and_gradient(theta, x, b, actions, targets, grad);
-      Eigen::Map<Vector> p(theta, parameter_count());
-      adam.step(p, Eigen::Map<const Vector>(grad, parameter_count()));
-      return loss;
     }
+#endif
+    const Scalar loss = loss_and_gradient(theta, x, b, actions, targets, grad);
+    Eigen::Map<Vector> p(theta, parameter_count());
+    adam.step(p, Eigen::Map<const Vector>(grad, parameter_count()));
+    return loss;
   }
 
   // The same for the columns of a matrix (d x B).
