@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "command_line.hpp"
+#include "output_file.hpp"
 #include "results_table.hpp"
 
 namespace micarl {
@@ -403,9 +404,7 @@ int claims_command(int argc, char** argv) {
     std::cout << md;
     return 0;
   }
-  const std::string partial = out + ".partial";
-  std::ofstream(partial) << md;
-  if (std::rename(partial.c_str(), out.c_str()) != 0) throw std::runtime_error("cannot write " + out);
+  write_file_atomically(out, md);  // checked to the last byte: a full disk leaves the old report
   std::cout << md;
   return 0;
 }

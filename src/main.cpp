@@ -4,6 +4,7 @@
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -124,6 +125,9 @@ int usage() {
 int main(int argc, char** argv) {
   using namespace micarl;
   if (argc < 2) return usage();
+  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
+  // instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   const std::string command = argv[1];
   try {
     if (command == "train") return train(argc - 1, argv + 1);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "output_file.hpp"
 #include "run_log.hpp"
 
 namespace micarl {
@@ -119,20 +120,14 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
 }
 
 void write_results(const ResultsTable& table, const std::string& path) {
-  const std::string partial = path + ".partial";
-  std::FILE* f = std::fopen(partial.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
-  for (size_t k = 0; k < table.columns.size(); ++k) std::fprintf(f, "%s%s", k ? "," : "", table.columns[k].c_str());
-  std::fputc('\n', f);
+  std::string text;
+  for (size_t k = 0; k < table.columns.size(); ++k) text += (k ? "," : "") + table.columns[k];
+  text += "\n";
   for (const auto& row : table.rows) {
-    for (size_t k = 0; k < row.size(); ++k) {
-      if (k) std::fputc(',', f);
-      write_csv_number(f, row[k]);
-    }
-    std::fputc('\n', f);
+    for (size_t k = 0; k < row.size(); ++k) text += (k ? "," : "") + csv_number(row[k]);
+    text += "\n";
   }
-  if (std::fclose(f) != 0 || std::rename(partial.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  write_file_atomically(path, text);
 }
 
 }  // namespace micarl

@@ -1,14 +1,11 @@
 #include "run_log.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
+#include <cstdio>
 
 namespace micarl {
 
 namespace {
-
-std::string partial_path(const std::string& path) { return path + ".partial"; }
 
 std::string duration(double seconds) {
   char buf[32];
@@ -24,11 +21,11 @@ std::string duration(double seconds) {
 
 }  // namespace
 
-void write_csv_number(std::FILE* f, double x) {
-  if (std::isnan(x))
-    std::fputs("nan", f);
-  else
-    std::fprintf(f, "%.9g", x);
+std::string csv_number(double x) {
+  if (std::isnan(x)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
 }
 
 const char* RunLog::header() { return "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"; }
@@ -37,15 +34,11 @@ RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet,
     : path_(std::move(path)), label_(std::move(label)), total_rows_(total_rows), quiet_(quiet),
       row_cost_(row_cost ? std::move(row_cost) : [](long) { return 1.0; }), start_(std::chrono::steady_clock::now()) {
   if (path_.empty()) return;
-  const std::string partial = partial_path(path_);
-  file_ = std::fopen(partial.c_str(), "w");
-  if (!file_) throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
-  std::fprintf(file_, "%s\n", header());
+  file_ = std::make_unique<OutputFile>(path_);
+  file_->write(std::string(header()) + "\n");
 }
 
-RunLog::~RunLog() {
-  if (file_) std::fclose(file_);  // an unfinished run keeps only FILE.partial
-}
+RunLog::~RunLog() = default;  // an unfinished run removes its temporary; FILE stays as it was
 
 double RunLog::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -66,13 +59,12 @@ void RunLog::add(const RunRow& row) {
     throw Divergence(label_ + ": diverged at row " + std::to_string(row.iteration) + " (loss " +
                      std::to_string(row.loss) + ", reward " + std::to_string(row.reward) + ")");
   if (file_) {
-    std::fprintf(file_, "%ld,%ld,", row.iteration, row.steps);
-    for (double x : {row.reward, row.eval_reward, row.loss, row.entropy, row.kl}) {
-      write_csv_number(file_, x);
-      std::fputc(',', file_);
-    }
-    std::fprintf(file_, "%ld,%.3f\n", row.hidden, seconds);
-    std::fflush(file_);
+    std::string line = std::to_string(row.iteration) + "," + std::to_string(row.steps) + ",";
+    for (double x : {row.reward, row.eval_reward, row.loss, row.entropy, row.kl}) line += csv_number(x) + ",";
+    char tail[64];
+    std::snprintf(tail, sizeof tail, "%ld,%.3f\n", row.hidden, seconds);
+    file_->write(line + tail);
+    file_->flush();
   }
   if (!quiet_) {
     const double eta = eta_seconds(seconds, row.iteration, total_rows_, row_cost_);
@@ -84,11 +76,8 @@ void RunLog::add(const RunRow& row) {
 
 void RunLog::finish() {
   if (!file_) return;
-  std::fclose(file_);
-  file_ = nullptr;
-  const std::string partial = partial_path(path_);
-  if (std::rename(partial.c_str(), path_.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + partial + " to " + path_ + ": " + std::strerror(errno));
+  file_->commit();
+  file_.reset();
 }
 
 }  // namespace micarl

@@ -1,16 +1,19 @@
 // The results file of one training run, shared by every algorithm.
 //
 // One CSV row per iteration (MicaRL) or per 10 000 steps (baselines), with a header that
-// pandas, gnuplot and spreadsheets read directly. Rows are written to FILE.partial as they come
-// and the file is renamed to FILE only when the run is complete, so a file under its final name
-// is always a finished run and an interrupted or failed run never overwrites a stored result.
+// pandas, gnuplot and spreadsheets read directly. Rows are written to a temporary beside FILE as
+// they come (an OutputFile: every write checked) and the file is renamed to FILE only when the run
+// is complete, so a file under its final name is always a finished run and an interrupted or
+// failed run never overwrites a stored result.
 #pragma once
 #include <chrono>
-#include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "output_file.hpp"
 
 namespace micarl {
 
@@ -32,8 +35,8 @@ struct Divergence : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes x as results files store numbers: "%.9g", or "nan" for not applicable.
-void write_csv_number(std::FILE* f, double x);
+// x as results files store numbers: "%.9g", or "nan" for not applicable.
+std::string csv_number(double x);
 
 class RunLog {
  public:
@@ -49,7 +52,7 @@ class RunLog {
   // Checks the row for divergence, appends it and prints a progress line to stderr.
   void add(const RunRow& row);
 
-  // The run is complete: FILE.partial becomes FILE.
+  // The run is complete: the temporary becomes FILE (OutputError if it cannot).
   void finish();
 
   double elapsed_seconds() const;
@@ -63,7 +66,7 @@ class RunLog {
   long total_rows_;
   bool quiet_;
   std::function<double(long)> row_cost_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<OutputFile> file_;
   std::chrono::steady_clock::time_point start_;
 };
 

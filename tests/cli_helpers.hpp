@@ -18,6 +18,13 @@ inline int run_trainer(const std::string& args, const std::string& out, const st
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// A bash command line (for ulimit, background processes, ...); its exit status (-1 if killed).
+inline int run_shell(const std::string& command) {
+  const std::string quoted = "'" + command + "'";  // the command must not contain single quotes
+  const int status = std::system(("/bin/bash -c " + quoted).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

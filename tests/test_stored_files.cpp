@@ -1,0 +1,91 @@
+// Nothing stored is ever lost or faked (issue 8): a full disk, a second writer, an output that
+// is an input, a killed run. Each case runs build/micarl (built by `make test`) and checks that
+// the stored file it would replace is byte-identical afterwards.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cli_helpers.hpp"
+#include "run_log.hpp"
+
+namespace fs = std::filesystem;
+using namespace micarl::testing;
+
+namespace {
+
+const std::string kErr = "build/test_stored.err";
+const std::string kStored = "a stored result\n";
+
+// A directory of its own for each test, emptied first.
+std::string fresh_directory(const std::string& name) {
+  const std::string dir = "build/test_stored_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Files of `dir` other than `keep` (temporaries, locks, checkpoints left behind).
+std::string leftovers(const std::string& dir, const std::vector<std::string>& keep) {
+  std::string out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(keep.begin(), keep.end(), name) == keep.end()) out += name + " ";
+  }
+  return out;
+}
+
+// A results file of `rows` rows.
+void write_run(const std::string& path, int rows, double reward) {
+  std::ofstream f(path);
+  f << micarl::RunLog::header() << "\n";
+  for (int r = 1; r <= rows; ++r) f << r << "," << r * 100 << "," << reward + r << ",nan,0.5,0.9,0.01,3,0.125\n";
+}
+
+// Under a file-size limit of 1 KiB (what a full disk does to a writer: write(2) fails).
+std::string limited(const std::string& command) { return "ulimit -f 1; exec " + command + " 2>" + kErr; }
+
+const std::string kManyRows =
+    "build/micarl train --algo micarl --env CartPole-v1 --n 1 --samples 64 --batch 32 --epochs 1 --envs 2 "
+    "--iterations 30 --eval-episodes 0 --quiet";
+
+}  // namespace
+
+TEST_CASE("a full disk: train exits 2 naming the file and the reason, the stored result stays, no temporary") {
+  const std::string dir = fresh_directory("full_train");
+  const std::string out = dir + "/run.csv";
+  { std::ofstream(out) << kStored; }
+  CHECK(run_shell(limited(kManyRows + " --out " + out)) == 2);
+  const std::string err = read_text(kErr);
+  CHECK(err.find("cannot write " + out) != std::string::npos);
+  CHECK(err.find("File too large") != std::string::npos);
+  CHECK(read_text(out) == kStored);
+  CHECK(leftovers(dir, {"run.csv"}) == "");
+  // Without the limit the same run completes.
+  CHECK(run_shell(kManyRows + " --out " + out) == 0);
+  CHECK(read_lines(out).size() == 31u);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a full disk: summarize and claims exit 2 and keep the stored mean and report") {
+  const std::string dir = fresh_directory("full_other");
+  write_run(dir + "/a.csv", 40, 1);
+  write_run(dir + "/b.csv", 40, 2);
+  { std::ofstream(dir + "/mean.csv") << kStored; }
+  CHECK(run_shell(limited("build/micarl summarize --out " + dir + "/mean.csv " + dir + "/a.csv " + dir + "/b.csv")) == 2);
+  CHECK(read_text(kErr).find("cannot write " + dir + "/mean.csv") != std::string::npos);
+  CHECK(read_text(dir + "/mean.csv") == kStored);
+
+  fs::create_directories(dir + "/results/runs/dqn-CartPole-v1");
+  write_run(dir + "/results/runs/dqn-CartPole-v1/seed1.csv", 40, 1);
+  { std::ofstream(dir + "/claims.md") << kStored; }
+  CHECK(run_shell(limited("build/micarl claims --results " + dir + "/results --out " + dir +
+                          "/claims.md --best CartPole-v1=n10-eta0.1 Acrobot-v1=n50-eta1 Pendulum-v1=n50-eta0.1 "
+                          "MountainCar-v0=n50-eta0.1")) == 2);
+  CHECK(read_text(kErr).find("cannot write " + dir + "/claims.md") != std::string::npos);
+  CHECK(read_text(dir + "/claims.md") == kStored);
+  CHECK(leftovers(dir, {"a.csv", "b.csv", "mean.csv", "claims.md", "results"}) == "");
+  fs::remove_all(dir);
+}
