@@ -97,6 +97,12 @@ means_of = $(foreach c,$(1),results/mean/$c.csv)
 
 .PHONY: reproduce runs sweep figures figure-zoom figure-4env figure-n claims
 .SECONDARY:
+# make never deletes a stored run or mean, even when it is interrupted: such a file appears
+# only complete (the trainer renames it at the end), and one that another make completed while
+# this one ran must stay. (Without this, SIGTERM or SIGHUP to make deletes a target whose time
+# changed during the recipe.) The trainers run with --stop-with-parent: killing make alone, even
+# with SIGKILL, stops them too (they resume from their checkpoint next time).
+.PRECIOUS: results/runs/%.csv results/mean/%.csv
 
 JOBS ?= $(shell nproc)
 reproduce: deps
@@ -118,14 +124,14 @@ sweep: $(SWEEP_RUNS)
 sweep_word = $(word $(1),$(subst -, ,$(2)))
 results/runs/sweep/%.csv: | $(BUILD)/micarl
 	@mkdir -p $(@D)
-	$(BUILD)/micarl train --config configs/sweep.ini --seed $(patsubst seed%,%,$(*F)) --out $@ \
+	$(BUILD)/micarl train --stop-with-parent --config configs/sweep.ini --seed $(patsubst seed%,%,$(*F)) --out $@ \
 	  --env $(call sweep_word,2,$(*D))-$(call sweep_word,3,$(*D)) --n $(patsubst n%,%,$(call sweep_word,4,$(*D))) \
 	  --eta $(patsubst eta%,%,$(call sweep_word,5,$(*D))) --epochs $(patsubst E%,%,$(call sweep_word,6,$(*D)))
 
 results/runs/%.csv: | $(BUILD)/micarl
 	@mkdir -p $(@D)
 	@test -f configs/$(*D).ini || { echo "no configuration configs/$(*D).ini"; exit 2; }
-	$(BUILD)/micarl train --config configs/$(*D).ini --seed $(patsubst seed%,%,$(*F)) --out $@
+	$(BUILD)/micarl train --stop-with-parent --config configs/$(*D).ini --seed $(patsubst seed%,%,$(*F)) --out $@
 
 # Mean and standard deviation over the five seeds of a configuration.
 results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl

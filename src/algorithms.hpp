@@ -26,6 +26,7 @@ struct RunSpec {
   int eval_episodes = 10;
   std::string out;     // results CSV; empty: no file
   bool quiet = false;  // no progress lines
+  bool stop_with_parent = false;  // SIGTERM when the parent process ends (make's runs)
 };
 
 struct Algorithm {

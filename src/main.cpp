@@ -4,6 +4,9 @@
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -36,7 +39,10 @@ po::options_description common_options(RunSpec& spec, std::string& config) {
       ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
        "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
-      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr");
+      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
+      ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
+       "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
+       "killing make never leaves a trainer writing");
   return common;
 }
 
@@ -64,6 +70,12 @@ std::string algorithm_name(int argc, char** argv) {
     po::notify(vm);
   }
   return algo;
+}
+
+// --stop-with-parent: the kernel sends SIGTERM when the parent ends (it may have ended already).
+void stop_with_parent() {
+  if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) throw ConfigError("--stop-with-parent: prctl failed");
+  if (::getppid() == 1) std::raise(SIGTERM);
 }
 
 int train(int argc, char** argv) {
@@ -105,6 +117,7 @@ int train(int argc, char** argv) {
     }
   }
   po::notify(vm);
+  if (spec.stop_with_parent) stop_with_parent();
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
   algorithm.run(vm, spec);

@@ -6,10 +6,13 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 namespace micarl {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string directory_of(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
@@ -21,7 +24,24 @@ constexpr std::size_t kBufferSize = 1 << 16;
 
 }  // namespace
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)), temporary_(path_ + ".partial") {
+void remove_stale_temporaries(const std::string& path) {
+  const std::string directory = directory_of(path);
+  const std::string prefix = fs::path(path).filename().string() + ".partial.";
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    if (name.find_first_not_of("0123456789", prefix.size()) != std::string::npos) continue;
+    ::unlink(entry.path().c_str());
+  }
+}
+
+OutputFile::OutputFile(std::string path, bool lock)
+    : path_(std::move(path)), temporary_(path_ + ".partial." + std::to_string(::getpid())) {
+  if (lock) {
+    lock_ = std::make_unique<WriterLock>(path_);
+    remove_stale_temporaries(path_);
+  }
   fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError("cannot write " + temporary_ + ": " + std::strerror(errno));
 }
@@ -81,6 +101,7 @@ void OutputFile::commit() {
     ::fsync(dir);
     ::close(dir);
   }
+  lock_.reset();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

@@ -1,6 +1,7 @@
 // One stored file written safely: a result, a mean, a report, a checkpoint.
 //
-// The text goes to a temporary beside the target and becomes the target only by commit(): every
+// The text goes to a temporary beside the target, FILE.partial.PID (unique to the writer), while
+// the writer holds FILE's WriterLock; it becomes the target only by commit(): every
 // write, the flush, the fsync and the close are checked, then the temporary is renamed over the
 // target (and the directory synced). Any failure throws OutputError naming the file and the OS
 // reason, and the temporary is removed, so the target is either the complete new file or exactly
@@ -9,7 +10,10 @@
 #pragma once
 #include <cstddef>
 #include <stdexcept>
+#include <memory>
 #include <string>
+
+#include "writer_lock.hpp"
 
 namespace micarl {
 
@@ -20,8 +24,10 @@ struct OutputError : std::runtime_error {
 
 class OutputFile {
  public:
-  // Creates the temporary of `path` (the target is not touched yet).
-  explicit OutputFile(std::string path);
+  // Takes the target's lock (unless the caller holds it already: `lock` false), removes the
+  // temporaries that killed writers left, and creates this writer's temporary. The target is
+  // not touched yet.
+  explicit OutputFile(std::string path, bool lock = true);
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -43,9 +49,13 @@ class OutputFile {
   void discard();  // closes and removes the temporary
 
   std::string path_, temporary_;
+  std::unique_ptr<WriterLock> lock_;
   int fd_ = -1;
   std::string buffer_;  // bytes not yet handed to write(2)
 };
+
+// FILE.partial.PID of dead writers of FILE (call with FILE's lock held: no live writer has one).
+void remove_stale_temporaries(const std::string& path);
 
 // Writes `text` to `path` through an OutputFile: complete or not at all.
 void write_file_atomically(const std::string& path, const std::string& text);

@@ -111,7 +111,6 @@ TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored resu
   CHECK(read_text(out) == "a stored result\n");
   CHECK(read_text("build/test_micarl_cli.err").find("not finite") != std::string::npos);
   std::remove(out.c_str());
-  std::remove((out + ".partial").c_str());
 }
 
 TEST_CASE("micarl train --help lists every option with its default") {

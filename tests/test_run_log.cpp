@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "cli_helpers.hpp"
 #include "run_log.hpp"
@@ -13,6 +14,7 @@ using namespace micarl;
 
 namespace {
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
+std::string temporary(const std::string& path) { return path + ".partial." + std::to_string(getpid()); }
 }  // namespace
 
 TEST_CASE("a results file appears under its name only when the run is complete") {
@@ -27,11 +29,13 @@ TEST_CASE("a results file appears under its name only when the run is complete")
     row.loss = 0.25;
     log.add(row);
     CHECK_FALSE(exists(path));
-    CHECK(exists(path + ".partial"));
+    CHECK(exists(temporary(path)));
+    CHECK(exists(path + ".lock"));
     log.finish();
   }
   CHECK(exists(path));
-  CHECK_FALSE(exists(path + ".partial"));
+  CHECK_FALSE(exists(temporary(path)));
+  CHECK_FALSE(exists(path + ".lock"));
   const std::string text = micarl::testing::read_text(path);
   CHECK(text.rfind(std::string(RunLog::header()) + "\n1,10,9.5,nan,0.25,nan,nan,0,", 0) == 0);
   std::remove(path.c_str());
@@ -51,8 +55,9 @@ TEST_CASE("a diverging row stops the run and leaves a stored result untouched") 
     CHECK_THROWS_AS(log.add(row), Divergence);
   }
   CHECK(micarl::testing::read_text(path) == "stored\n");
+  CHECK_FALSE(exists(temporary(path)));  // the failed run removed its own temporary
+  CHECK_FALSE(exists(path + ".lock"));
   std::remove(path.c_str());
-  std::remove((path + ".partial").c_str());
 }
 
 #include "episode_returns.hpp"

@@ -2,7 +2,11 @@
 // is an input, a killed run. Each case runs build/micarl (built by `make test`) and checks that
 // the stored file it would replace is byte-identical afterwards.
 #include <doctest/doctest.h>
+#include <signal.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -87,5 +91,74 @@ TEST_CASE("a full disk: summarize and claims exit 2 and keep the stored mean and
   CHECK(read_text(kErr).find("cannot write " + dir + "/claims.md") != std::string::npos);
   CHECK(read_text(dir + "/claims.md") == kStored);
   CHECK(leftovers(dir, {"a.csv", "b.csv", "mean.csv", "claims.md", "results"}) == "");
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// A run that goes on until it is killed (the network grows by one unit per iteration).
+const std::string kEndless =
+    "build/micarl train --algo micarl --env CartPole-v1 --n 1 --samples 64 --batch 32 --epochs 1 --envs 2 "
+    "--iterations 100000 --eval-episodes 0 --quiet";
+
+bool process_alive(long pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return false;
+  const std::size_t paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
+// Polls `ready` every 20 ms for up to `seconds`.
+template <class Ready>
+bool wait_for(Ready&& ready, double seconds) {
+  for (int k = 0; k < seconds * 50; ++k) {
+    if (ready()) return true;
+    usleep(20000);
+  }
+  return ready();
+}
+
+long read_pid(const std::string& path) { return std::stol("0" + read_text(path)); }
+
+}  // namespace
+
+TEST_CASE("a second writer of the same result exits 2 at once; the first one's lock dies with it") {
+  const std::string dir = fresh_directory("writers");
+  const std::string out = dir + "/run.csv";
+  { std::ofstream(out) << kStored; }
+  REQUIRE(run_shell(kEndless + " --out " + out + " >/dev/null 2>&1 & echo -n $! >" + dir + "/pid") == 0);
+  const long first = read_pid(dir + "/pid");
+  REQUIRE(first > 0);
+  const std::string temporary = out + ".partial." + std::to_string(first);
+  REQUIRE(wait_for([&] { return fs::exists(temporary) && fs::exists(out + ".lock"); }, 5));
+
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 2);
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 3);
+  CHECK(read_text(kErr).find("another run is writing " + out) != std::string::npos);
+  CHECK(read_text(out) == kStored);
+  CHECK(fs::exists(temporary));  // the first writer's temporary is not touched by the second
+
+  // Killed: its lock goes with it, and the next writer removes the temporary it left.
+  kill(static_cast<pid_t>(first), SIGKILL);
+  REQUIRE(wait_for([&] { return !process_alive(first); }, 5));
+  CHECK(read_text(out) == kStored);
+  CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 0);
+  CHECK(read_lines(out).size() == 31u);
+  CHECK(leftovers(dir, {"run.csv", "pid"}) == "");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("--stop-with-parent: a trainer whose parent is killed stops instead of writing on") {
+  const std::string dir = fresh_directory("orphan");
+  const std::string out = dir + "/run.csv";
+  // The trainer's parent is the shell, which becomes `sleep 1`: when that ends, so does the run.
+  REQUIRE(run_shell(kEndless + " --stop-with-parent --out " + out + " >/dev/null 2>&1 & echo -n $! >" + dir +
+                    "/pid; exec sleep 1") == 0);
+  const long trainer = read_pid(dir + "/pid");
+  REQUIRE(trainer > 0);
+  CHECK(wait_for([&] { return !process_alive(trainer); }, 5));
+  if (process_alive(trainer)) kill(static_cast<pid_t>(trainer), SIGKILL);
+  CHECK_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
