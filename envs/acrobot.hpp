@@ -37,6 +37,7 @@ class Acrobot final : public Environment {
   int action_count() const override { return 3; }
   int state_size() const override { return 4; }
   int max_episode_steps() const override { return 500; }
+  double max_abs_reward() const override { return 1.0; }
 
   // _get_ob: [cos(theta1), sin(theta1), cos(theta2), sin(theta2), dtheta1, dtheta2].
   void observe(float* o) const override {

@@ -28,6 +28,7 @@ class CartPole final : public Environment {
   int action_count() const override { return 2; }
   int state_size() const override { return 4; }
   int max_episode_steps() const override { return 500; }
+  double max_abs_reward() const override { return 1.0; }
 
   void observe(float* o) const override {
     for (int k = 0; k < 4; ++k) o[k] = static_cast<float>(state_[k]);

@@ -29,6 +29,8 @@ class Environment {
   virtual int action_count() const = 0;
   virtual int state_size() const = 0;
   virtual int max_episode_steps() const = 0;
+  // The largest |reward| of one step (bounds |Q| <= max_abs_reward / (1 - gamma)).
+  virtual double max_abs_reward() const = 0;
 
   // Draws a new initial state from the task's reset distribution; the step counter restarts.
   void reset(Rng& rng) {

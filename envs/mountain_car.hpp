@@ -24,6 +24,7 @@ class MountainCar final : public Environment {
   int action_count() const override { return 3; }
   int state_size() const override { return 2; }
   int max_episode_steps() const override { return 200; }
+  double max_abs_reward() const override { return 1.0; }
 
   void observe(float* o) const override {
     o[0] = static_cast<float>(state_[0]);

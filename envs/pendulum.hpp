@@ -30,6 +30,8 @@ class Pendulum final : public Environment {
   int action_count() const override { return 3; }
   int state_size() const override { return 2; }
   int max_episode_steps() const override { return 200; }
+  // pi^2 + 0.1 * 8^2 + 0.001 * 2^2: the angle is normalised, the speed clipped, the torque +-2.
+  double max_abs_reward() const override { return M_PI * M_PI + 0.1 * 64 + 0.001 * 4; }
 
   // _get_obs: [cos(theta), sin(theta), thetadot].
   void observe(float* o) const override {

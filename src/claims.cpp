@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "command_line.hpp"
+#include "input_checks.hpp"
 #include "output_file.hpp"
 #include "results_table.hpp"
 
@@ -399,6 +400,7 @@ int claims_command(int argc, char** argv) {
     if (eq == std::string::npos) throw std::invalid_argument("--best takes ENV=nN-etaX (got '" + b + "')");
     in.best[b.substr(0, eq)] = b.substr(eq + 1);
   }
+  if (!out.empty()) check_output_path("--out", out, {});
   const std::string md = claims_markdown(evaluate_claims(in));
   if (out.empty()) {
     std::cout << md;

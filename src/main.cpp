@@ -14,6 +14,7 @@
 
 #include "algorithms.hpp"
 #include "claims.hpp"
+#include "input_checks.hpp"
 #include "environment.hpp"
 #include "replay.hpp"
 #include "run_log.hpp"
@@ -25,7 +26,7 @@ namespace {
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 3;
 
-po::options_description common_options(RunSpec& spec, std::string& config) {
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed) {
   po::options_description common("Every algorithm");
   std::string algos, envs;
   for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
@@ -35,7 +36,7 @@ po::options_description common_options(RunSpec& spec, std::string& config) {
       ("config", po::value(&config), "INI file with the same keys (the command line overrides it)")
       ("algo", po::value(&spec.algo)->required(), algos.c_str())
       ("env", po::value(&spec.env_id)->required(), envs.c_str())
-      ("seed", po::value(&spec.seed)->default_value(1), "random seed of the run")
+      ("seed", po::value(&seed)->default_value("1"), "random seed of the run (an integer >= 0)")
       ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
        "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
@@ -80,8 +81,8 @@ void stop_with_parent() {
 
 int train(int argc, char** argv) {
   RunSpec spec;
-  std::string config;
-  po::options_description common = common_options(spec, config);
+  std::string config, seed;
+  po::options_description common = common_options(spec, config, seed);
 
   const std::string name = algorithm_name(argc, argv);
   bool help = false;
@@ -118,6 +119,9 @@ int train(int argc, char** argv) {
   }
   po::notify(vm);
   if (spec.stop_with_parent) stop_with_parent();
+  spec.seed = parse_seed(seed);
+  check_real_options(vm);
+  if (!spec.out.empty()) check_output_path("--out", spec.out, {config});
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
   algorithm.run(vm, spec);
@@ -153,6 +157,9 @@ int main(int argc, char** argv) {
     }
     std::cerr << "micarl: unknown command '" << command << "'\n";
     return usage();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "micarl: out of memory: the run needs more memory than the system could give\n";
+    return kBadInput;
   } catch (const Divergence& e) {
     std::cerr << "micarl: " << e.what() << "; nothing was stored\n";
     return kDiverged;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "evaluation.hpp"
+#include "micarl_limits.hpp"
 #include "policy_stats.hpp"
 #include "run_log.hpp"
 
@@ -100,7 +101,9 @@ void MicaRL::collect_transitions() {
     // Room for the last iteration's features from the start (pages are only touched as used).
     const Eigen::Index final_rows =
         (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kPad - 1) / kPad * kPad;
-    store_.resize(std::max(store_rows_, final_rows) * store_cols_);
+    // (A fresh vector swapped in: Eigen's resize frees the old buffer before allocating, so a
+    // bad_alloc there left a dangling pointer that ~MicaRL freed a second time.)
+    Eigen::VectorXf(std::max(store_rows_, final_rows) * store_cols_).swap(store_);
   }
   sum_old_.resize(network_.action_count(), store_cols_);
   state_count_ = 0;
@@ -348,6 +351,7 @@ void add_micarl_options(po::options_description& o) {
 
 void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   const MicaRLSettings s = micarl_settings(vm);
+  check_micarl_limits(s, spec.env_id);     // float range and memory, before any work
   MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
   Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
   // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.

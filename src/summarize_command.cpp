@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "command_line.hpp"
+#include "input_checks.hpp"
 #include "results_table.hpp"
 #include "summarize_command.hpp"
 
@@ -20,6 +21,7 @@ int summarize_command(int argc, char** argv) {
   positional.add("runs", -1);
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm, positional)) return 0;
+  check_output_path("--out", out, runs);  // before reading: `--out a.csv a.csv b.csv` would destroy run a
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
   write_results(mean_over_runs(tables), out);

@@ -1,0 +1,54 @@
+#include "micarl_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "environment.hpp"
+#include "input_checks.hpp"
+
+namespace micarl {
+
+double micarl_logit_bound(const MicaRLSettings& s, double max_abs_reward) {
+  const double steps = static_cast<double>(s.iterations) * s.samples;
+  const double horizon = s.gamma < 1 ? std::min(1 / (1 - s.gamma), steps) : steps;
+  return s.eta * s.iterations * max_abs_reward * horizon;
+}
+
+double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions) {
+  const double n = s.block_size, blocks = s.iterations, a = actions;
+  const double features = input_size + blocks * n;
+  const double rows = std::ceil(features / 16) * 16;
+  const double columns = static_cast<double>(s.samples) + s.envs + std::max(64, s.samples / 8);
+  const double store = rows * columns;
+  const double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
+  const double heads = 2 * a * features;
+  const double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
+  const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
+  return 4 * (store + frozen + heads + trainable + per_state);    // floats
+}
+
+void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {
+  const auto env = make_environment(env_id);
+  char message[512];
+  const double logit = micarl_logit_bound(s, env->max_abs_reward());
+  if (!(logit <= kLargestLogit)) {
+    std::snprintf(message, sizeof message,
+                  "--eta %g is too large for float: eta * iterations * max|r| / (1 - gamma) = %g * %d * %g * %g = %g "
+                  "exceeds %g (logits must stay far below float's 3.4e38)",
+                  s.eta, s.eta, s.iterations, env->max_abs_reward(), logit / (s.eta * s.iterations * env->max_abs_reward()),
+                  logit, kLargestLogit);
+    throw ConfigError(message);
+  }
+  const double needed = micarl_memory_bytes(s, env->observation_size(), env->action_count());
+  const double available = machine_memory_bytes();
+  if (available > 0 && needed > available) {
+    std::snprintf(message, sizeof message,
+                  "this run needs about %.3g GB of memory at its last iteration (--n %d, --iterations %d, --samples %d, "
+                  "--envs %d), more than the %.3g GB this machine has (MemTotal in /proc/meminfo)",
+                  needed / 1e9, s.block_size, s.iterations, s.samples, s.envs, available / 1e9);
+    throw ConfigError(message);
+  }
+}
+
+}  // namespace micarl
