@@ -1,6 +1,11 @@
 #include "claims.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <regex>
 #include <cstdint>
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -11,6 +16,7 @@
 #include <sstream>
 
 #include "command_line.hpp"
+#include "environment.hpp"
 #include "input_checks.hpp"
 #include "output_file.hpp"
 #include "results_table.hpp"
@@ -383,6 +389,35 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks) {
   return md.str();
 }
 
+namespace {
+
+// --results is a directory and every --best names a configuration with a stored run: otherwise
+// the report would be all "not run" and replace a real one.
+void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
+  struct stat dir;
+  if (::stat(in.results_dir.c_str(), &dir) != 0)
+    throw std::invalid_argument("--results " + in.results_dir + ": " + std::strerror(errno));
+  if (!S_ISDIR(dir.st_mode)) throw std::invalid_argument("--results " + in.results_dir + " is not a directory");
+  const std::regex setting("n[0-9]+-eta[0-9]+(\\.[0-9]+)?");
+  for (const auto& b : best) {
+    const auto eq = b.find('=');
+    const std::string env = b.substr(0, eq), value = eq == std::string::npos ? "" : b.substr(eq + 1);
+    if (eq == std::string::npos || !std::regex_match(value, setting))
+      throw std::invalid_argument("--best takes ENV=nN-etaX (got '" + printable(b) + "')");
+    const auto& known = environment_ids();
+    if (std::find(known.begin(), known.end(), env) == known.end())
+      throw std::invalid_argument("--best: unknown environment '" + printable(env) + "'");
+    in.best[env] = value;
+    const std::string config = "micarl-" + env + "-" + value;
+    bool stored = false;
+    for (int seed : in.seeds) stored |= file_exists(in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
+    if (!stored)
+      throw std::invalid_argument("--best " + b + ": no stored run of " + config + " under " + in.results_dir + "/runs/");
+  }
+}
+
+}  // namespace
+
 int claims_command(int argc, char** argv) {
   namespace po = boost::program_options;
   ClaimInputs in;
@@ -395,11 +430,7 @@ int claims_command(int argc, char** argv) {
       "out", po::value(&out)->default_value(""), "Markdown file (default: standard output)");
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm)) return 0;
-  for (const auto& b : best) {
-    const auto eq = b.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("--best takes ENV=nN-etaX (got '" + b + "')");
-    in.best[b.substr(0, eq)] = b.substr(eq + 1);
-  }
+  check_inputs(in, best);
   if (!out.empty()) check_output_path("--out", out, {});
   const std::string md = claims_markdown(evaluate_claims(in));
   if (out.empty()) {

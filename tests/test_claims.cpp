@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "claims.hpp"
 #include "run_log.hpp"
@@ -96,5 +97,33 @@ TEST_CASE("a check on some of the seeds only is marked provisional, with how man
   CHECK(c.measured.find("seed{3,4,5}.csv") != std::string::npos);
   // C3 and the n = 50 residual check of C4 both rest on this configuration.
   CHECK(claims_markdown(checks).find("2 have a provisional verdict") != std::string::npos);
+  fs::remove_all(root);
+}
+
+#include "cli_helpers.hpp"
+
+TEST_CASE("claims exits 2 and keeps the report when --results is wrong or --best names nothing stored") {
+  const std::string root = "build/test_claims_cli";
+  fs::remove_all(root);
+  write_runs(root + "/results", "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; });
+  { std::ofstream(root + "/claims.md") << "the stored report\n"; }
+  { std::ofstream(root + "/a-file") << "x\n"; }
+  const std::string good = "CartPole-v1=n10-eta0.1";
+  const auto claims = [&](const std::string& results, const std::string& best) {
+    return micarl::testing::run_shell("build/micarl claims --results " + results + " --out " + root + "/claims.md --best " +
+                                      best + " >/dev/null 2>" + root + "/err");
+  };
+  for (const auto& [results, best, message] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {root + "/missing", good, "--results " + root + "/missing: No such file or directory"},
+           {root + "/a-file", good, "is not a directory"},
+           {root + "/results", "CartPole-v1=garbage", "--best takes ENV=nN-etaX (got 'CartPole-v1=garbage')"},
+           {root + "/results", "CartPole-v1=n20-eta5", "no stored run of micarl-CartPole-v1-n20-eta5"},
+           {root + "/results", "Nope-v0=n10-eta0.1", "unknown environment 'Nope-v0'"}}) {
+    CAPTURE(best);
+    CAPTURE(results);
+    CHECK(claims(results, best) == 2);
+    CHECK(micarl::testing::read_text(root + "/err").find(message) != std::string::npos);
+    CHECK(micarl::testing::read_text(root + "/claims.md") == "the stored report\n");
+  }
   fs::remove_all(root);
 }

@@ -82,8 +82,11 @@ TEST_CASE("a full disk: summarize and claims exit 2 and keep the stored mean and
   CHECK(read_text(kErr).find("cannot write " + dir + "/mean.csv") != std::string::npos);
   CHECK(read_text(dir + "/mean.csv") == kStored);
 
-  fs::create_directories(dir + "/results/runs/dqn-CartPole-v1");
-  write_run(dir + "/results/runs/dqn-CartPole-v1/seed1.csv", 40, 1);
+  for (const char* config : {"dqn-CartPole-v1", "micarl-CartPole-v1-n10-eta0.1", "micarl-Acrobot-v1-n50-eta1",
+                             "micarl-Pendulum-v1-n50-eta0.1", "micarl-MountainCar-v0-n50-eta0.1"}) {
+    fs::create_directories(dir + "/results/runs/" + config);
+    write_run(dir + "/results/runs/" + config + "/seed1.csv", 40, 1);
+  }
   { std::ofstream(dir + "/claims.md") << kStored; }
   CHECK(run_shell(limited("build/micarl claims --results " + dir + "/results --out " + dir +
                           "/claims.md --best CartPole-v1=n10-eta0.1 Acrobot-v1=n50-eta1 Pendulum-v1=n50-eta0.1 "
