@@ -7,10 +7,15 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "algorithms.hpp"
 #include "claims.hpp"
@@ -55,6 +60,39 @@ const Algorithm& find_algorithm(const std::string& name) {
   throw ConfigError("unknown algorithm '" + name + "' (known:" + known + ")");
 }
 
+// The text of an INI file; ConfigError naming the file when it is a directory, unreadable, or
+// not text (a NUL or control byte: binary garbage would otherwise parse as nothing and end in
+// "missing --algo").
+std::string config_text(const std::string& path) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw ConfigError("config file " + path + " is a directory");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  const std::string s = text.str();
+  long line = 1;
+  for (unsigned char c : s) {
+    if (c == '\n') ++line;
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw ConfigError("config file " + path + " is not a text INI file (byte " + printable(std::string(1, c)) +
+                        " on line " + std::to_string(line) + ")");
+  }
+  return s;
+}
+
+// Options of the INI file `path` into vm (values already in vm stay).
+void store_config(const std::string& path, const po::options_description& options, po::variables_map& vm,
+                  bool allow_unregistered) {
+  std::istringstream in(config_text(path));
+  try {
+    po::store(po::parse_config_file(in, options, allow_unregistered), vm);
+  } catch (const po::error& e) {
+    throw ConfigError(path + ": " + printable(e.what()));
+  }
+}
+
 // The algorithm is named on the command line or in the config file: find it first, so that
 // only its own options are accepted afterwards.
 std::string algorithm_name(int argc, char** argv) {
@@ -65,9 +103,7 @@ std::string algorithm_name(int argc, char** argv) {
   po::store(po::command_line_parser(argc, argv).options(first).allow_unregistered().run(), vm);
   po::notify(vm);
   if (algo.empty() && !config.empty()) {
-    std::ifstream in(config);
-    if (!in) throw ConfigError("cannot read config file " + config);
-    po::store(po::parse_config_file(in, first, /*allow_unregistered=*/true), vm);
+    store_config(config, first, vm, /*allow_unregistered=*/true);
     po::notify(vm);
   }
   return algo;
@@ -107,16 +143,8 @@ int train(int argc, char** argv) {
 
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(accepted).run(), vm);
-  if (vm.count("config")) {
-    const std::string file = vm["config"].as<std::string>();
-    std::ifstream in(file);
-    if (!in) throw ConfigError("cannot read config file " + file);
-    try {
-      po::store(po::parse_config_file(in, accepted), vm);  // values already set on the command line stay
-    } catch (const po::error& e) {
-      throw ConfigError(file + ": " + e.what());
-    }
-  }
+  if (vm.count("config"))  // values already set on the command line stay
+    store_config(vm["config"].as<std::string>(), accepted, vm, /*allow_unregistered=*/false);
   po::notify(vm);
   if (spec.stop_with_parent) stop_with_parent();
   spec.seed = parse_seed(seed);

@@ -13,6 +13,7 @@
 
 #include "command_line.hpp"
 #include "environment.hpp"
+#include "input_checks.hpp"
 
 namespace micarl {
 namespace {
@@ -52,7 +53,7 @@ class Parser {
     errno = 0;
     const double v = std::strtod(begin, &end);
     if (field.empty() || end != begin + field.size() || errno == ERANGE)
-      fail(std::string("bad number '") + field + "' in column " + column);
+      fail(std::string("bad number '") + printable(field) + "' in column " + column);
     return v;
   }
 
@@ -62,14 +63,14 @@ class Parser {
     errno = 0;
     const long v = std::strtol(begin, &end, 10);
     if (field.empty() || end != begin + field.size() || errno == ERANGE)
-      fail(std::string("bad integer '") + field + "' in column " + column);
+      fail(std::string("bad integer '") + printable(field) + "' in column " + column);
     return v;
   }
 
   bool flag(const std::string& field, const char* column) const {
     if (field == "0") return false;
     if (field == "1") return true;
-    fail(std::string("bad flag '") + field + "' in column " + column + " (expected 0 or 1)");
+    fail(std::string("bad flag '") + printable(field) + "' in column " + column + " (expected 0 or 1)");
   }
 
  private:
@@ -171,11 +172,18 @@ ReplayReport replay_reference(const std::string& path, const std::string& env_id
   bool after_reset = false;  // a reset row was seen
   bool in_episode = false;   // ... and the reference's episode has not ended since
   long episode = 0, t = 0;
+  bool prefix = false;     // the file ended with kReplayPrefixLine: its last episode may be cut
 
   while (std::getline(in, line)) {
     ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const Parser p(path, number);
+    if (in.eof()) p.fail("the last line has no final newline: the file is cut short");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (prefix) p.fail(std::string("a line after '") + kReplayPrefixLine + "', which must be the last line");
+    if (line == kReplayPrefixLine && number > 1) {
+      prefix = true;
+      continue;
+    }
     if (number == 1) {
       const std::string header = expected_header(S, O);
       if (line != header)
@@ -231,6 +239,10 @@ ReplayReport replay_reference(const std::string& path, const std::string& env_id
   if (in.bad()) throw ReplayError(path + ":" + std::to_string(number) + ": read error");
   if (number == 0) throw ReplayError(path + ":1: empty file (expected the header)");
   if (report.episodes == 0) throw ReplayError(path + ":" + std::to_string(number) + ": no episode in the file");
+  if (in_episode && !prefix)
+    throw ReplayError(path + ":" + std::to_string(number) + ": the last episode (" + std::to_string(episode) +
+                      ") stops at t = " + std::to_string(t) + ", neither terminated nor truncated: the file is cut short "
+                      "(a file cut on purpose says so with a last line '" + kReplayPrefixLine + "')");
   report.per_step = per_step.found;
   report.chained = chained.found;
   return report;

@@ -11,6 +11,11 @@
 
 namespace micarl {
 
+// A reference file that is cut on purpose (a test, an excerpt) ends with this line: its last
+// episode may then stop before it terminates or is truncated. Without it, such a file is refused
+// as cut short, like a file whose last line has no final newline.
+constexpr const char* kReplayPrefixLine = "# prefix";
+
 // A malformed or unreadable reference: "FILE:LINE: message" (or "FILE: message" when no line
 // is involved: missing file, unknown environment).
 struct ReplayError : std::runtime_error {

@@ -1,13 +1,17 @@
 #include "results_table.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
+#include "input_checks.hpp"
 #include "output_file.hpp"
 #include "run_log.hpp"
 
@@ -43,7 +47,22 @@ std::vector<double> ResultsTable::values(const std::string& name) const {
   return out;
 }
 
+// A stored number: "nan" (not applicable) or a finite decimal number, nothing around it.
+bool parse_number(const std::string& f, double& x) {
+  if (f == "nan") {
+    x = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (f.empty() || f.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
+  char* end = nullptr;
+  errno = 0;
+  x = std::strtod(f.c_str(), &end);
+  return *end == '\0' && errno != ERANGE && std::isfinite(x);
+}
+
 ResultsTable read_results(const std::string& path) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw ResultsFileError(path + ": is a directory");
   std::ifstream in(path);
   if (!in) throw ResultsFileError(path + ": cannot read: " + std::strerror(errno));
   ResultsTable table;
@@ -52,22 +71,28 @@ ResultsTable read_results(const std::string& path) {
   long number = 0;
   if (!std::getline(in, line)) fail(path, 1, "empty file (expected the header)");
   ++number;
+  if (in.eof()) fail(path, number, "the header has no final newline: the file is cut short");
   table.columns = split_csv_line(line);
+  for (const auto& name : table.columns)
+    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
+      fail(path, number, "bad column name '" + printable(name) + "' in the header");
   while (std::getline(in, line)) {
     ++number;
+    // A run is written row by row: a last line without its newline is a run cut short.
+    if (in.eof()) fail(path, number, "the last line has no final newline: the file is cut short");
     const auto fields = split_csv_line(line);
     if (fields.size() != table.columns.size())
       fail(path, number, std::to_string(fields.size()) + " fields, the header has " + std::to_string(table.columns.size()));
     std::vector<double> row;
     for (size_t k = 0; k < fields.size(); ++k) {
-      const std::string& f = fields[k];
-      char* end = nullptr;
-      const double x = std::strtod(f.c_str(), &end);
-      if (f.empty() || *end != '\0') fail(path, number, "column '" + table.columns[k] + "': '" + f + "' is not a number");
+      double x;
+      if (!parse_number(fields[k], x))
+        fail(path, number, "column '" + table.columns[k] + "': '" + printable(fields[k]) + "' is not a finite number");
       row.push_back(x);
     }
     table.rows.push_back(std::move(row));
   }
+  if (in.bad()) fail(path, number, std::string("read error: ") + std::strerror(errno));
   if (table.rows.empty()) fail(path, number, "no rows");
   table.column("steps");
   return table;

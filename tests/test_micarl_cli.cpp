@@ -104,6 +104,19 @@ TEST_CASE("micarl bad input: one line, exit 2, an existing results file left unt
   std::remove("build/test_mc_bad.ini");
 }
 
+TEST_CASE("a config file that is a directory or binary garbage is named as such, not 'missing --algo'") {
+  { std::ofstream("build/test_mc_garbage.ini", std::ios::binary) << std::string("\x7f\x45\x4c\x46\x02\x01\x00\x13", 8); }
+  CHECK(micarl_train("--config build/test_mc_garbage.ini") == 2);
+  CHECK(read_text("build/test_micarl_cli.err") == "micarl: config file build/test_mc_garbage.ini is not a text INI file (byte \\x02 on line 1)\n");
+  CHECK(micarl_train("--config build") == 2);
+  CHECK(read_text("build/test_micarl_cli.err") == "micarl: config file build is a directory\n");
+  { std::ofstream("build/test_mc_cr.ini") << "algo = micarl\r\nenv = CartPole-v1\r\nbogus = 1\r\n"; }
+  CHECK(micarl_train("--config build/test_mc_cr.ini") == 2);
+  CHECK(read_text("build/test_micarl_cli.err").find('\r') == std::string::npos);
+  std::remove("build/test_mc_garbage.ini");
+  std::remove("build/test_mc_cr.ini");
+}
+
 TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored result stays") {
   const std::string out = "build/test_mc_diverged.csv";
   { std::ofstream(out) << "a stored result\n"; }

@@ -36,13 +36,15 @@ std::vector<std::string> lines_of(const std::string& path) {
   return lines;
 }
 
-// A scratch file under build/ with the given name and lines.
-std::string scratch(const std::string& name, const std::vector<std::string>& lines) {
+// A scratch file under build/ with the given name and lines; with more than the header, it
+// declares itself a prefix (its last episode is usually cut).
+std::string scratch(const std::string& name, const std::vector<std::string>& lines, bool prefix = true) {
   const fs::path dir = repository() / "build" / "test_replay_tmp";
   fs::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream out(path);
   for (const auto& line : lines) out << line << "\n";
+  if (prefix && lines.size() > 1) out << kReplayPrefixLine << "\n";
   return path;
 }
 
@@ -267,6 +269,22 @@ TEST_CASE("malformed files give FILE:LINE: message") {
     bad[2] = with_field(bad[2], 10, "2");
     const std::string path = scratch("Pendulum-v1.csv", bad);
     CHECK(contains(replay_error(path), path + ":3: bad flag '2' in column truncated"));
+  }
+  SUBCASE("a file cut at a line boundary inside an episode, unless it says it is a prefix") {
+    const std::string path = scratch("Pendulum-v1.csv", head, /*prefix=*/false);
+    CHECK(contains(replay_error(path), path + ":6: the last episode (0) stops at t = 4, neither terminated nor truncated"));
+    CHECK(replay_reference(scratch("Pendulum-v1.csv", head)).exact());  // with the "# prefix" line
+  }
+  SUBCASE("a file cut inside its last line") {
+    const std::string path = scratch("Pendulum-v1.csv", {}, false);
+    std::ofstream(path) << head[0] << "\n" << head[1] << "\n" << head[2].substr(0, 20);
+    CHECK(contains(replay_error(path), path + ":3: the last line has no final newline"));
+  }
+  SUBCASE("unprintable bytes are escaped in messages") {
+    auto bad = head;
+    bad[3] = with_field(bad[3], 4, "0.5\x01");
+    const std::string path = scratch("Pendulum-v1.csv", bad);
+    CHECK(contains(replay_error(path), path + ":4: bad number '0.5\\x01' in column s1"));
   }
   SUBCASE("empty file and header only") {
     std::string path = scratch("Pendulum-v1.csv", {});
