@@ -17,6 +17,9 @@ class EnvironmentBatch {
   int observation_size() const { return copies_.front()->observation_size(); }
   int action_count() const { return copies_.front()->action_count(); }
   Environment& copy(int k) { return *copies_[k]; }
+  const Environment& copy(int k) const { return *copies_[k]; }
+  Rng& rng(int k) { return rngs_[k]; }  // copy k's reset stream
+  const Rng& rng(int k) const { return rngs_[k]; }
 
   // Starts a new episode in copy k, from that copy's own stream.
   void reset(int k) { copies_[k]->reset(rngs_[k]); }

@@ -51,6 +51,10 @@ class A2c {
   double training_reward() const { return returns_.mean(); }
   long hidden_units() const { return policy_.hidden_units() + value_.hidden_units(); }
 
+  // Checkpoints (src/baselines_checkpoint.cpp): the whole state between two rows.
+  void save(CheckpointWriter& out);
+  void load(CheckpointReader& in);
+
   // Inspection (tests).
   long total_steps() const { return steps_; }
   long updates() const { return updates_; }

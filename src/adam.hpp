@@ -30,6 +30,11 @@ class Adam {
   const Settings& settings() const { return settings_; }
   long steps() const { return t_; }
 
+  // The moments and step count (a checkpoint saves and restores them).
+  const Eigen::ArrayXf& first_moment() const { return m_; }
+  const Eigen::ArrayXf& second_moment() const { return v_; }
+  void restore(const Eigen::ArrayXf& m, const Eigen::ArrayXf& v, long t) { m_ = m, v_ = v, t_ = t; }
+
   // One pass over memory, chunk by chunk: each chunk of m, v, p and g stays in the first-level
   // cache between its three updates, so a step reads and writes every weight once (MicaRL's
   // n = 50 blocks have ~270 000 trainable weights, more than the second-level cache holds).

@@ -9,6 +9,7 @@
 
 #include "adam.hpp"
 #include "algorithms.hpp"
+#include "checkpoint.hpp"
 #include "evaluation.hpp"
 #include "rmsprop.hpp"
 #include "run_log.hpp"
@@ -35,6 +36,10 @@ class Optimizer {
       : adam_(s.kind == "adam"),
         rmsprop_(adam_ ? 0 : size, RMSpropSettings{s.lr, s.alpha, s.eps}),
         adam_state_(adam_ ? size : 0, AdamSettings{s.lr, s.beta1, s.beta2, s.eps}) {}
+  // The state that persists across steps (checkpoints): one of the two is in use.
+  RMSprop& rmsprop() { return rmsprop_; }
+  Adam& adam() { return adam_state_; }
+
   void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
     if (adam_)
       adam_state_.step(params, grad);
@@ -67,14 +72,22 @@ OptimizerSettings read_optimizer(const po::variables_map& vm);
 //   void act_for_evaluation(observations, actions);  the evaluation policy on a batch
 //   Rng& evaluation_rng();                           resets of the evaluation episodes
 //   RunRow take_window();                            loss/entropy/kl of the window, then resets them
-//   double training_reward() const;  long hidden_units() const;
+//   double training_reward() const;  long hidden_units() const;  long total_steps() const;
+//   void save(CheckpointWriter&);  void load(CheckpointReader&);   the state between rows
+// After each row the run's checkpoint is replaced; a run of the same command resumes from it.
 template <class Agent>
 void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec& spec) {
   const std::string label = spec.algo + " " + spec.env_id + " seed " + std::to_string(spec.seed);
   RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet);
-  double eval_sum = 0;
+  const RunCheckpoint checkpoint(spec.out, spec.settings);
+  if (auto saved = checkpoint.load()) {
+    log.resume(*saved);
+    agent.load(*saved);
+    saved->expect_end();
+  }
+  double eval_sum = 0;  // both are zero at a row boundary, where checkpoints are taken
   int evaluations = 0;
-  for (long t = 1; t <= schedule.steps; ++t) {
+  for (long t = agent.total_steps() + 1; t <= schedule.steps; ++t) {
     agent.step();
     if (spec.eval_episodes > 0 && t % schedule.eval_interval == 0) {
       eval_sum += evaluate_policy(spec.env_id, spec.eval_episodes, agent.evaluation_rng(),
@@ -93,9 +106,20 @@ void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec&
       log.add(row);
       eval_sum = 0;
       evaluations = 0;
+      if (checkpoint.enabled()) {
+        CheckpointWriter state;
+        log.save(state);
+        agent.save(state);
+        checkpoint.save(state);
+      }
     }
   }
   log.finish();
+  checkpoint.remove();
 }
+
+// The optimizer's persistent state in a checkpoint (src/baselines_checkpoint.cpp).
+void save_optimizer(CheckpointWriter& out, Optimizer& optimizer);
+void load_optimizer(CheckpointReader& in, Optimizer& optimizer);
 
 }  // namespace micarl

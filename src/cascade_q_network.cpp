@@ -110,6 +110,14 @@ void CascadeQNetwork::merge(const Eigen::Ref<const Eigen::MatrixXf>& delta_weigh
   sum_bias_ += q_bias_;
 }
 
+void CascadeQNetwork::set_heads(const Eigen::MatrixXf& q_weights, const Eigen::VectorXf& q_bias,
+                                const Eigen::MatrixXf& sum_weights, const Eigen::VectorXf& sum_bias) {
+  for (const Eigen::MatrixXf* w : {&q_weights, &sum_weights})
+    if (w->rows() != action_count_ || w->cols() != feature_size()) throw std::invalid_argument("set_heads: A x feature_size weights");
+  if (q_bias.size() != action_count_ || sum_bias.size() != action_count_) throw std::invalid_argument("set_heads: A biases");
+  q_weights_ = q_weights, q_bias_ = q_bias, sum_weights_ = sum_weights, sum_bias_ = sum_bias;
+}
+
 bool CascadeQNetwork::heads_finite() const {
   return q_weights_.allFinite() && q_bias_.allFinite() && sum_weights_.allFinite() && sum_bias_.allFinite();
 }

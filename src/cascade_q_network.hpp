@@ -64,6 +64,11 @@ class CascadeQNetwork {
   // features (after add_block), Q head <- Q head + delta, then sum head <- sum head + Q head.
   void merge(const Eigen::Ref<const Eigen::MatrixXf>& delta_weights, const Eigen::Ref<const Eigen::VectorXf>& delta_bias);
 
+  // Both heads at once (a checkpoint restores them after re-adding the blocks): A x feature_size
+  // weights and A biases each.
+  void set_heads(const Eigen::MatrixXf& q_weights, const Eigen::VectorXf& q_bias, const Eigen::MatrixXf& sum_weights,
+                 const Eigen::VectorXf& sum_bias);
+
   // True when every weight and bias of both heads is finite.
   bool heads_finite() const;
 

@@ -57,6 +57,10 @@ class Dqn {
   double training_reward() const { return returns_.mean(); }
   long hidden_units() const { return online_.hidden_units(); }
 
+  // Checkpoints (src/baselines_checkpoint.cpp): the whole state between two rows.
+  void save(CheckpointWriter& out);
+  void load(CheckpointReader& in);
+
   // Inspection (tests).
   long total_steps() const { return steps_; }
   long gradient_steps_done() const { return updates_; }

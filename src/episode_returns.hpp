@@ -29,6 +29,15 @@ class EpisodeReturns {
   }
   long episodes() const { return episodes_; }
 
+  // The whole state, for checkpoints: running returns per copy, the window, episodes so far.
+  const std::vector<double>& running() const { return running_; }
+  std::vector<double> window() const { return {completed_.begin(), completed_.end()}; }
+  void restore(const std::vector<double>& running, const std::vector<double>& window, long episodes) {
+    running_ = running;
+    completed_.assign(window.begin(), window.end());
+    episodes_ = episodes;
+  }
+
  private:
   std::vector<double> running_;
   std::deque<double> completed_;

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "algorithms.hpp"
+#include "checkpoint.hpp"
 #include "claims.hpp"
 #include "input_checks.hpp"
 #include "environment.hpp"
@@ -150,9 +151,15 @@ int train(int argc, char** argv) {
   spec.seed = parse_seed(seed);
   check_real_options(vm);
   if (!spec.out.empty()) check_output_path("--out", spec.out, {config});
+  spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
-  algorithm.run(vm, spec);
+  try {
+    algorithm.run(vm, spec);
+  } catch (const Divergence&) {
+    if (!spec.out.empty()) discard_checkpoint(spec.out);
+    throw;
+  }
   return 0;
 }
 
@@ -187,6 +194,9 @@ int main(int argc, char** argv) {
     return usage();
   } catch (const std::bad_alloc&) {
     std::cerr << "micarl: out of memory: the run needs more memory than the system could give\n";
+    return kBadInput;
+  } catch (const CheckpointError& e) {
+    std::cerr << "micarl: " << e.what() << "\n";
     return kBadInput;
   } catch (const Divergence& e) {
     std::cerr << "micarl: " << e.what() << "; nothing was stored\n";

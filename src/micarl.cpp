@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "checkpoint.hpp"
 #include "evaluation.hpp"
 #include "micarl_limits.hpp"
 #include "policy_stats.hpp"
@@ -358,7 +359,15 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   const double obs = agent.network().input_size(), n = s.block_size;
   RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet,
              [=](long i) { return obs + n * static_cast<double>(i); });
-  for (int i = 1; i <= s.iterations; ++i) {
+  // A checkpoint of this command: resume after its last iteration (src/checkpoint.hpp).
+  const RunCheckpoint checkpoint(spec.out, spec.settings);
+  if (auto saved = checkpoint.load()) {
+    log.resume(*saved);
+    agent.load(*saved);
+    saved->get_rng(eval_rng);
+    saved->expect_end();
+  }
+  for (int i = agent.iteration() + 1; i <= s.iterations; ++i) {
     const IterationResult r = agent.iterate();
     RunRow row;
     row.iteration = i;
@@ -374,8 +383,16 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
     row.kl = r.kl;
     row.hidden = r.hidden;
     log.add(row);
+    if (checkpoint.enabled()) {
+      CheckpointWriter state;
+      log.save(state);
+      agent.save(state);
+      state.put_rng(eval_rng);
+      checkpoint.save(state);
+    }
   }
   log.finish();
+  checkpoint.remove();
 }
 
 }  // namespace

@@ -23,6 +23,9 @@
 
 namespace micarl {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct MicaRLSettings {
   int block_size = 10;       // n, units added per iteration
   double eta = 0.1;          // inverse temperature of the Boltzmann policy
@@ -90,6 +93,12 @@ class MicaRL {
   double mean_training_return() const { return returns_.mean(); }
   // A new random stream from the run's seed, independent of the training streams (evaluation).
   Rng split_rng();
+
+  // Checkpoints (src/micarl_checkpoint.cpp): everything the next iterations depend on, saved
+  // between two iterations (random streams, environment copies, network, returns, the actions
+  // already drawn); load() restores it into an agent just constructed with the same settings.
+  void save(CheckpointWriter& out) const;
+  void load(CheckpointReader& in);
 
   // The current iteration's data: transitions, phi_{i-1} of its states (one column per state,
   // feature_size rows then zero rows up to a multiple of 16: the store's layout, so that the

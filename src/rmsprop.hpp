@@ -18,6 +18,10 @@ class RMSprop {
   void resize(Eigen::Index size) { square_avg_.setZero(size); }
   const Settings& settings() const { return settings_; }
 
+  // The running average of squared gradients (a checkpoint saves and restores it).
+  const Eigen::ArrayXf& square_average() const { return square_avg_; }
+  void restore(const Eigen::ArrayXf& square_avg) { square_avg_ = square_avg; }
+
   void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
     const float alpha = static_cast<float>(settings_.alpha);
     const float lr = static_cast<float>(settings_.lr), eps = static_cast<float>(settings_.eps);

@@ -2,6 +2,7 @@
 // Every random draw of a run (resets, actions, initialisation, minibatches) comes from an Rng
 // built from the run's --seed, so the same seed gives the same bytes on every machine.
 #pragma once
+#include <array>
 #include <cstdint>
 
 namespace micarl {
@@ -13,6 +14,12 @@ class Rng {
   void reseed(std::uint64_t seed) {
     std::uint64_t x = seed;
     for (auto& word : state_) word = splitmix64(x);
+  }
+
+  // The generator's whole state (a checkpoint saves and restores it).
+  std::array<std::uint64_t, 4> state() const { return {state_[0], state_[1], state_[2], state_[3]}; }
+  void set_state(const std::array<std::uint64_t, 4>& s) {
+    for (int k = 0; k < 4; ++k) state_[k] = s[k];
   }
 
   // An independent stream for a sub-component (environment copy, evaluation, ...).

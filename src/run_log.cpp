@@ -41,7 +41,26 @@ RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet,
 RunLog::~RunLog() = default;  // an unfinished run removes its temporary; FILE stays as it was
 
 double RunLog::elapsed_seconds() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return seconds_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunLog::save(CheckpointWriter& out) const {
+  out.put_string(written_);
+  out.put_value<std::int64_t>(rows_);
+  out.put_value(elapsed_seconds());
+}
+
+void RunLog::resume(CheckpointReader& in) {
+  written_ = in.get_string();
+  rows_ = static_cast<long>(in.get_value<std::int64_t>());
+  seconds_before_ = in.get_value<double>();
+  start_ = std::chrono::steady_clock::now();
+  if (file_) {
+    file_->write(written_);
+    file_->flush();
+  }
+  if (!quiet_)
+    std::fprintf(stderr, "[%s] resumed from its checkpoint after row %ld of %ld\n", label_.c_str(), rows_, total_rows_);
 }
 
 double RunLog::eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost) {
@@ -65,7 +84,9 @@ void RunLog::add(const RunRow& row) {
     std::snprintf(tail, sizeof tail, "%ld,%.3f\n", row.hidden, seconds);
     file_->write(line + tail);
     file_->flush();
+    written_ += line + tail;
   }
+  ++rows_;
   if (!quiet_) {
     const double eta = eta_seconds(seconds, row.iteration, total_rows_, row_cost_);
     std::fprintf(stderr, "[%s] %ld/%ld steps %ld reward %.2f eval %.2f loss %.4g %.1fs ETA %s\n",

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "checkpoint.hpp"
 #include "output_file.hpp"
 
 namespace micarl {
@@ -55,6 +56,12 @@ class RunLog {
   // The run is complete: the temporary becomes FILE (OutputError if it cannot).
   void finish();
 
+  // Checkpoints: the rows so far and the seconds they took; resume() writes them back into a
+  // new run's temporary, so that the run goes on from row rows() + 1.
+  void save(CheckpointWriter& out) const;
+  void resume(CheckpointReader& in);
+  long rows() const { return rows_; }
+
   double elapsed_seconds() const;
   // Seconds left after `rows_done` of `total_rows` rows took `elapsed`, the rows to come weighed
   // by their cost relative to the rows done.
@@ -68,6 +75,9 @@ class RunLog {
   std::function<double(long)> row_cost_;
   std::unique_ptr<OutputFile> file_;
   std::chrono::steady_clock::time_point start_;
+  double seconds_before_ = 0;  // of the rows resumed from a checkpoint
+  std::string written_;        // the rows written so far, as in the file
+  long rows_ = 0;
 };
 
 }  // namespace micarl

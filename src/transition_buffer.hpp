@@ -31,6 +31,18 @@ class TransitionBuffer {
     if (size_ < capacity()) ++size_;
   }
 
+  // The whole memory (a checkpoint saves and restores it): the ring's arrays, next slot, size.
+  struct Contents {
+    Eigen::MatrixXf* states;
+    Eigen::MatrixXf* next_states;
+    Eigen::VectorXi* actions;
+    Eigen::VectorXf* rewards;
+    Eigen::VectorXf* dones;
+    int* next;
+    int* size;
+  };
+  Contents contents() { return {&states_, &next_states_, &actions_, &rewards_, &dones_, &next_, &size_}; }
+
   // The most recent transition's fields (for tests).
   int last_index() const { return (next_ + capacity() - 1) % capacity(); }
   float done(int i) const { return dones_[i]; }

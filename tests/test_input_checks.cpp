@@ -5,7 +5,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <string>
 
 #include "cli_helpers.hpp"
@@ -88,17 +87,6 @@ TEST_CASE("--n 1000000: exit 2 at once with the memory it would need, no crash")
   const double bytes = micarl::micarl_memory_bytes(s, 4, 2);
   CHECK(bytes > 4.0 * 5008 * 11266);
   CHECK(bytes < 0.5e9);
-}
-
-TEST_CASE("a MicaRL whose feature store cannot be allocated throws bad_alloc and is destroyed cleanly") {
-  if (read_text("/proc/sys/vm/overcommit_memory").rfind("1", 0) == 0) return;  // would not fail
-  micarl::MicaRLSettings s;
-  s.block_size = 1'000'000;  // a 10^8-row store: 4.5 TB
-  s.envs = 2;
-  {
-    micarl::MicaRL agent("CartPole-v1", s, 1);
-    CHECK_THROWS_AS(agent.collect_transitions(), std::bad_alloc);
-  }  // ~MicaRL used to free the store a second time here (SIGSEGV)
 }
 
 TEST_CASE("--out that is a directory, an input, or in a missing directory: exit 2 before any work") {

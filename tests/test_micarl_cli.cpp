@@ -123,6 +123,7 @@ TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored resu
   CHECK(micarl_train("--algo micarl --env CartPole-v1 --n 3 --samples 500 --epochs 3 --iterations 5 --lr 1e30 --quiet --out " + out) == 3);
   CHECK(read_text(out) == "a stored result\n");
   CHECK(read_text("build/test_micarl_cli.err").find("not finite") != std::string::npos);
+  CHECK_FALSE(std::ifstream(out + ".checkpoint").good());  // a diverged run is over: no checkpoint to resume
   std::remove(out.c_str());
 }
 

@@ -66,7 +66,8 @@ TEST_CASE("a full disk: train exits 2 naming the file and the reason, the stored
   CHECK(err.find("cannot write " + out) != std::string::npos);
   CHECK(err.find("File too large") != std::string::npos);
   CHECK(read_text(out) == kStored);
-  CHECK(leftovers(dir, {"run.csv"}) == "");
+  // The rows written before the disk filled up stay in the checkpoint: the same command resumes.
+  CHECK(leftovers(dir, {"run.csv", "run.csv.checkpoint"}) == "");
   // Without the limit the same run completes.
   CHECK(run_shell(kManyRows + " --out " + out) == 0);
   CHECK(read_lines(out).size() == 31u);
@@ -133,7 +134,7 @@ TEST_CASE("a second writer of the same result exits 2 at once; the first one's l
   const long first = read_pid(dir + "/pid");
   REQUIRE(first > 0);
   const std::string temporary = out + ".partial." + std::to_string(first);
-  REQUIRE(wait_for([&] { return fs::exists(temporary) && fs::exists(out + ".lock"); }, 5));
+  REQUIRE(wait_for([&] { return fs::exists(temporary) && fs::exists(out + ".lock") && fs::exists(out + ".checkpoint"); }, 5));
 
   const auto start = std::chrono::steady_clock::now();
   CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 2);
@@ -146,6 +147,10 @@ TEST_CASE("a second writer of the same result exits 2 at once; the first one's l
   kill(static_cast<pid_t>(first), SIGKILL);
   REQUIRE(wait_for([&] { return !process_alive(first); }, 5));
   CHECK(read_text(out) == kStored);
+  // Its checkpoint belongs to its own command: another one is refused until it is removed.
+  CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 2);
+  CHECK(read_text(kErr).find("belongs to another command") != std::string::npos);
+  fs::remove(out + ".checkpoint");
   CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 0);
   CHECK(read_lines(out).size() == 31u);
   CHECK(leftovers(dir, {"run.csv", "pid"}) == "");

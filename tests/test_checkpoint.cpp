@@ -1,0 +1,131 @@
+// A killed run loses at most one row (issue 8): kill -9 at random rows, resume with the same
+// command, and the results file has exactly the bytes of an uninterrupted run (seconds aside).
+// A checkpoint of another command or binary, or a damaged one, is refused with exit 2.
+#include <doctest/doctest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "cli_helpers.hpp"
+
+namespace fs = std::filesystem;
+using namespace micarl::testing;
+
+namespace {
+
+bool process_alive(long pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
+// Starts `build/micarl train ARGS --out OUT` in the background (stderr appended to ERR); its pid.
+long start(const std::string& args, const std::string& out, const std::string& err, const std::string& dir) {
+  REQUIRE(run_shell("build/micarl train " + args + " --out " + out + " 2>>" + err + " & echo -n $! >" + dir + "/pid") == 0);
+  return std::stol("0" + read_text(dir + "/pid"));
+}
+
+// Kills the run with SIGKILL once its temporary holds `rows` rows (or once it has ended).
+void kill_at_row(long pid, const std::string& out, std::size_t rows, int extra_microseconds) {
+  const std::string temporary = out + ".partial." + std::to_string(pid);
+  for (int k = 0; k < 20000 && process_alive(pid); ++k) {
+    if (read_lines(temporary).size() >= rows + 1) break;
+    usleep(500);
+  }
+  usleep(extra_microseconds);
+  kill(static_cast<pid_t>(pid), SIGKILL);
+  for (int k = 0; k < 1000 && process_alive(pid); ++k) usleep(1000);
+}
+
+// Runs ARGS uninterrupted, then again killed `kills` times at random rows and resumed; compares.
+void check_resume(const std::string& name, const std::string& args, int rows, int kills) {
+  const std::string dir = "build/test_checkpoint_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string reference = dir + "/reference.csv", out = dir + "/run.csv", err = dir + "/err";
+  REQUIRE(run_shell("build/micarl train " + args + " --quiet --out " + reference) == 0);
+  std::mt19937 random(std::hash<std::string>()(name));
+  for (int k = 0; k < kills; ++k) {
+    const long pid = start(args, out, err, dir);
+    REQUIRE(pid > 0);
+    kill_at_row(pid, out, 1 + random() % (rows - 2), random() % 5000);  // before the last row
+  }
+  CHECK_FALSE(fs::exists(out));  // killed: nothing under the final name
+  CHECK(read_text(err).find("resumed from its checkpoint after row") != std::string::npos);
+  REQUIRE(run_shell("build/micarl train " + args + " --out " + out + " 2>>" + err) == 0);
+  CHECK(read_lines(out).size() == static_cast<std::size_t>(rows) + 1);
+  CHECK(without_seconds(out) == without_seconds(reference));
+  CHECK_FALSE(fs::exists(out + ".checkpoint"));  // removed on completion, with every temporary
+  CHECK_FALSE(fs::exists(out + ".lock"));
+  for (const auto& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().filename().string().find(".partial.") == std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+TEST_CASE("micarl: killed at random iterations and resumed, the same bytes as an uninterrupted run") {
+  check_resume("micarl",
+               "--algo micarl --env CartPole-v1 --n 4 --samples 20000 --epochs 16 --iterations 10 --envs 4 "
+               "--eval-episodes 2 --seed 4",
+               10, 4);
+}
+
+TEST_CASE("micarl with one environment copy on Pendulum (cached trigonometry, episodes across rows)") {
+  check_resume("micarl1",
+               "--algo micarl --env Pendulum-v1 --n 3 --samples 15000 --epochs 12 --iterations 8 --envs 1 "
+               "--eval-episodes 1 --seed 2",
+               8, 3);
+}
+
+TEST_CASE("dqn and a2c: killed at random rows and resumed, the same bytes") {
+  check_resume("dqn",
+               "--algo dqn --env CartPole-v1 --steps 6000 --row-steps 500 --learning-starts 500 --eval-interval 250 "
+               "--eval-episodes 2 --seed 3",
+               12, 3);
+  // 550-step rows and 200-step updates: the batch being filled straddles the checkpoints.
+  check_resume("a2c",
+               "--algo a2c --env Acrobot-v1 --steps 8800 --row-steps 550 --eval-interval 550 --eval-episodes 1 "
+               "--optimizer adam --seed 3",
+               16, 3);
+}
+
+TEST_CASE("a checkpoint of another command, another binary or a damaged one is refused with exit 2") {
+  const std::string dir = "build/test_checkpoint_refused";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = dir + "/run.csv", err = dir + "/err", cp = out + ".checkpoint";
+  const std::string args =
+      "--algo micarl --env CartPole-v1 --n 4 --samples 20000 --iterations 10 --envs 4 --eval-episodes 0";
+  const long pid = start(args + " --seed 4 --epochs 16", out, err, dir);
+  kill_at_row(pid, out, 2, 0);
+  REQUIRE(fs::exists(cp));
+  const std::string saved = read_text(cp);
+  const auto refused = [&](const std::string& command, const std::string& message) {
+    CAPTURE(command);
+    CHECK(run_shell("build/micarl train " + command + " --out " + out + " 2>" + err) == 2);
+    CHECK(read_text(err).find(message) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  };
+  refused(args + " --seed 5 --epochs 16", "belongs to another command (the checkpoint's seed=4, this run's seed=5)");
+  refused(args + " --seed 4 --epochs 15", "the checkpoint's epochs=16, this run's epochs=15");
+  CHECK(read_text(cp) == saved);  // refused, not used and not replaced
+
+  // Another binary: the tag is the hash of the binary's bytes.
+  std::string other = saved;
+  const std::size_t tag = other.find('\n') + 1 + 8;  // after the magic line and the tag's length
+  other.replace(tag, 16, "0123456789abcdef");
+  { std::ofstream(cp, std::ios::binary) << other; }
+  refused(args + " --seed 4 --epochs 16", "was written by another build of micarl (binary 0123456789abcdef");
+  { std::ofstream(cp, std::ios::binary) << saved.substr(0, saved.size() - 100); }
+  refused(args + " --seed 4 --epochs 16", "is damaged (cut short)");
+  { std::ofstream(cp, std::ios::binary) << saved; }
+  CHECK(run_shell("build/micarl train " + args + " --seed 4 --epochs 16 --out " + out + " 2>" + err) == 0);
+  CHECK(read_text(err).find("resumed from its checkpoint after row") != std::string::npos);
+  CHECK_FALSE(fs::exists(cp));
+  fs::remove_all(dir);
+}
