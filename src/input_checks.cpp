@@ -10,15 +10,11 @@
 #include <cstring>
 #include <fstream>
 
+#include "output_file.hpp"
+
 namespace micarl {
 
 namespace {
-
-std::string directory_of(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  return slash == 0 ? "/" : path.substr(0, slash);
-}
 
 std::string real_text(double x) {
   char buf[32];

@@ -14,15 +14,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr std::size_t kBufferSize = 1 << 16;
+
+}  // namespace
+
 std::string directory_of(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
   return slash == 0 ? "/" : path.substr(0, slash);
 }
-
-constexpr std::size_t kBufferSize = 1 << 16;
-
-}  // namespace
 
 void remove_stale_temporaries(const std::string& path) {
   const std::string directory = directory_of(path);

@@ -46,6 +46,13 @@ inline std::string without_seconds(const std::string& path) {
   return out;
 }
 
+// True while process `pid` runs (a zombie, dead but not yet reaped, counts as ended).
+inline bool process_alive(long pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
 inline std::vector<std::string> split_fields(const std::string& line) {
   std::vector<std::string> f;
   std::stringstream in(line);

@@ -17,12 +17,6 @@ using namespace micarl::testing;
 
 namespace {
 
-bool process_alive(long pid) {
-  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
-  const std::size_t paren = stat.rfind(')');
-  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
-}
-
 // Starts `build/micarl train ARGS --out OUT` in the background (stderr appended to ERR); its pid.
 long start(const std::string& args, const std::string& out, const std::string& err, const std::string& dir) {
   REQUIRE(run_shell("build/micarl train " + args + " --out " + out + " 2>>" + err + " & echo -n $! >" + dir + "/pid") == 0);

@@ -105,13 +105,6 @@ const std::string kEndless =
     "build/micarl train --algo micarl --env CartPole-v1 --n 1 --samples 64 --batch 32 --epochs 1 --envs 2 "
     "--iterations 100000 --eval-episodes 0 --quiet";
 
-bool process_alive(long pid) {
-  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
-  if (stat.empty()) return false;
-  const std::size_t paren = stat.rfind(')');
-  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
-}
-
 // Polls `ready` every 20 ms for up to `seconds`.
 template <class Ready>
 bool wait_for(Ready&& ready, double seconds) {
