@@ -29,7 +29,7 @@ void check_real_options(const po::variables_map& vm);
 double machine_memory_bytes();
 
 // Printable form of bytes read from a file: "\r", "\t", control and non-ASCII bytes as \xNN, so
-// that an error message stays one readable line.
+// that an error message stays one readable line. Applying it twice changes nothing more.
 std::string printable(const std::string& bytes);
 
 }  // namespace micarl

@@ -195,14 +195,11 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "micarl: out of memory: the run needs more memory than the system could give\n";
     return kBadInput;
-  } catch (const CheckpointError& e) {
-    std::cerr << "micarl: " << e.what() << "\n";
-    return kBadInput;
   } catch (const Divergence& e) {
-    std::cerr << "micarl: " << e.what() << "; nothing was stored\n";
+    std::cerr << "micarl: " << printable(e.what()) << "; nothing was stored\n";
     return kDiverged;
   } catch (const std::exception& e) {  // bad options, values or files: one line naming the problem
-    std::cerr << "micarl: " << e.what() << "\n";
+    std::cerr << "micarl: " << printable(e.what()) << "\n";
     return kBadInput;
   }
 }

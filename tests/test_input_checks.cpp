@@ -124,4 +124,9 @@ TEST_CASE("printable escapes the bytes that would break a one-line message") {
   CHECK(micarl::printable("ok,1.5") == "ok,1.5");
   CHECK(micarl::printable("x\r") == "x\\x0D");
   CHECK(micarl::printable(std::string("\0\xff", 2)) == "\\x00\\xFF");
+  CHECK(micarl::printable(micarl::printable("a\tb")) == "a\\x09b");  // idempotent
+  // Every message of the trainer: an unknown environment named with a carriage return.
+  CHECK(command("train --algo micarl --env $(printf \"Cart\\r\") --quiet") == 2);
+  CHECK(read_text(kErr).find('\r') == std::string::npos);
+  CHECK(err_has("unknown environment 'Cart\\x0D'"));
 }
