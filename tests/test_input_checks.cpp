@@ -89,6 +89,15 @@ TEST_CASE("--n 1000000: exit 2 at once with the memory it would need, no crash")
   CHECK(bytes < 0.5e9);
 }
 
+TEST_CASE("a run the system cannot give memory to: a clear message and exit 2, no crash, nothing stored") {
+  // Within MemTotal, so past the estimate, but not within a 500 MB address-space limit.
+  CHECK(run_shell("ulimit -v 500000; exec build/micarl train --algo micarl --env CartPole-v1 --n 200 --quiet "
+                  "--out build/test_input_oom.csv 2>" + kErr) == 2);
+  CHECK(read_text(kErr) == "micarl: out of memory: the run needs more memory than the system could give\n");
+  CHECK_FALSE(fs::exists("build/test_input_oom.csv"));
+  CHECK_FALSE(fs::exists("build/test_input_oom.csv.lock"));
+}
+
 TEST_CASE("--out that is a directory, an input, or in a missing directory: exit 2 before any work") {
   const std::string dir = "build/test_input_out";
   fs::remove_all(dir);
