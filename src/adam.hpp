@@ -42,8 +42,13 @@ class Adam {
   const Settings& settings() const { return settings_; }
   long steps() const { return t_; }
   Eigen::Index size() const { return m_.size(); }
-  float* first_moment() { return m_.data(); }
-  float* second_moment() { return v_.data(); }
+  float* first_moment_data() { return m_.data(); }   // for the fused kernels
+  float* second_moment_data() { return v_.data(); }
+
+  // The moments and step count (a checkpoint saves and restores them).
+  const Eigen::ArrayXf& first_moment() const { return m_; }
+  const Eigen::ArrayXf& second_moment() const { return v_; }
+  void restore(const Eigen::ArrayXf& m, const Eigen::ArrayXf& v, long t) { m_ = m, v_ = v, t_ = t; }
 
   // t <- t + 1; the constants of that step.
   AdamStep begin_step() {

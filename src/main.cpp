@@ -4,12 +4,23 @@
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "algorithms.hpp"
+#include "checkpoint.hpp"
 #include "claims.hpp"
+#include "input_checks.hpp"
 #include "environment.hpp"
 #include "replay.hpp"
 #include "run_log.hpp"
@@ -21,7 +32,7 @@ namespace {
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 3;
 
-po::options_description common_options(RunSpec& spec, std::string& config) {
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed) {
   po::options_description common("Every algorithm");
   std::string algos, envs;
   for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
@@ -31,11 +42,14 @@ po::options_description common_options(RunSpec& spec, std::string& config) {
       ("config", po::value(&config), "INI file with the same keys (the command line overrides it)")
       ("algo", po::value(&spec.algo)->required(), algos.c_str())
       ("env", po::value(&spec.env_id)->required(), envs.c_str())
-      ("seed", po::value(&spec.seed)->default_value(1), "random seed of the run")
+      ("seed", po::value(&seed)->default_value("1"), "random seed of the run (an integer >= 0)")
       ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
        "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
-      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr");
+      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
+      ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
+       "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
+       "killing make never leaves a trainer writing");
   return common;
 }
 
@@ -45,6 +59,39 @@ const Algorithm& find_algorithm(const std::string& name) {
   std::string known;
   for (const auto& a : algorithms()) known += " " + a.name;
   throw ConfigError("unknown algorithm '" + name + "' (known:" + known + ")");
+}
+
+// The text of an INI file; ConfigError naming the file when it is a directory, unreadable, or
+// not text (a NUL or control byte: binary garbage would otherwise parse as nothing and end in
+// "missing --algo").
+std::string config_text(const std::string& path) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw ConfigError("config file " + path + " is a directory");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  const std::string s = text.str();
+  long line = 1;
+  for (unsigned char c : s) {
+    if (c == '\n') ++line;
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw ConfigError("config file " + path + " is not a text INI file (byte " + printable(std::string(1, c)) +
+                        " on line " + std::to_string(line) + ")");
+  }
+  return s;
+}
+
+// Options of the INI file `path` into vm (values already in vm stay).
+void store_config(const std::string& path, const po::options_description& options, po::variables_map& vm,
+                  bool allow_unregistered) {
+  std::istringstream in(config_text(path));
+  try {
+    po::store(po::parse_config_file(in, options, allow_unregistered), vm);
+  } catch (const po::error& e) {
+    throw ConfigError(path + ": " + printable(e.what()));
+  }
 }
 
 // The algorithm is named on the command line or in the config file: find it first, so that
@@ -57,18 +104,22 @@ std::string algorithm_name(int argc, char** argv) {
   po::store(po::command_line_parser(argc, argv).options(first).allow_unregistered().run(), vm);
   po::notify(vm);
   if (algo.empty() && !config.empty()) {
-    std::ifstream in(config);
-    if (!in) throw ConfigError("cannot read config file " + config);
-    po::store(po::parse_config_file(in, first, /*allow_unregistered=*/true), vm);
+    store_config(config, first, vm, /*allow_unregistered=*/true);
     po::notify(vm);
   }
   return algo;
 }
 
+// --stop-with-parent: the kernel sends SIGTERM when the parent ends (it may have ended already).
+void stop_with_parent() {
+  if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) throw ConfigError("--stop-with-parent: prctl failed");
+  if (::getppid() == 1) std::raise(SIGTERM);
+}
+
 int train(int argc, char** argv) {
   RunSpec spec;
-  std::string config;
-  po::options_description common = common_options(spec, config);
+  std::string config, seed;
+  po::options_description common = common_options(spec, config, seed);
 
   const std::string name = algorithm_name(argc, argv);
   bool help = false;
@@ -93,20 +144,22 @@ int train(int argc, char** argv) {
 
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(accepted).run(), vm);
-  if (vm.count("config")) {
-    const std::string file = vm["config"].as<std::string>();
-    std::ifstream in(file);
-    if (!in) throw ConfigError("cannot read config file " + file);
-    try {
-      po::store(po::parse_config_file(in, accepted), vm);  // values already set on the command line stay
-    } catch (const po::error& e) {
-      throw ConfigError(file + ": " + e.what());
-    }
-  }
+  if (vm.count("config"))  // values already set on the command line stay
+    store_config(vm["config"].as<std::string>(), accepted, vm, /*allow_unregistered=*/false);
   po::notify(vm);
+  if (spec.stop_with_parent) stop_with_parent();
+  spec.seed = parse_seed(seed);
+  check_real_options(vm);
+  if (!spec.out.empty()) check_output_path("--out", spec.out, {config});
+  spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
-  algorithm.run(vm, spec);
+  try {
+    algorithm.run(vm, spec);
+  } catch (const Divergence&) {
+    if (!spec.out.empty()) discard_checkpoint(spec.out);
+    throw;
+  }
   return 0;
 }
 
@@ -124,6 +177,9 @@ int usage() {
 int main(int argc, char** argv) {
   using namespace micarl;
   if (argc < 2) return usage();
+  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
+  // instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   const std::string command = argv[1];
   try {
     if (command == "train") return train(argc - 1, argv + 1);
@@ -136,11 +192,14 @@ int main(int argc, char** argv) {
     }
     std::cerr << "micarl: unknown command '" << command << "'\n";
     return usage();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "micarl: out of memory: the run needs more memory than the system could give\n";
+    return kBadInput;
   } catch (const Divergence& e) {
-    std::cerr << "micarl: " << e.what() << "; nothing was stored\n";
+    std::cerr << "micarl: " << printable(e.what()) << "; nothing was stored\n";
     return kDiverged;
   } catch (const std::exception& e) {  // bad options, values or files: one line naming the problem
-    std::cerr << "micarl: " << e.what() << "\n";
+    std::cerr << "micarl: " << printable(e.what()) << "\n";
     return kBadInput;
   }
 }

@@ -1,16 +1,20 @@
 // The results file of one training run, shared by every algorithm.
 //
 // One CSV row per iteration (MicaRL) or per 10 000 steps (baselines), with a header that
-// pandas, gnuplot and spreadsheets read directly. Rows are written to FILE.partial as they come
-// and the file is renamed to FILE only when the run is complete, so a file under its final name
-// is always a finished run and an interrupted or failed run never overwrites a stored result.
+// pandas, gnuplot and spreadsheets read directly. Rows are written to a temporary beside FILE as
+// they come (an OutputFile: every write checked) and the file is renamed to FILE only when the run
+// is complete, so a file under its final name is always a finished run and an interrupted or
+// failed run never overwrites a stored result.
 #pragma once
 #include <chrono>
-#include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "checkpoint.hpp"
+#include "output_file.hpp"
 
 namespace micarl {
 
@@ -32,8 +36,8 @@ struct Divergence : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes x as results files store numbers: "%.9g", or "nan" for not applicable.
-void write_csv_number(std::FILE* f, double x);
+// x as results files store numbers: "%.9g", or "nan" for not applicable.
+std::string csv_number(double x);
 
 class RunLog {
  public:
@@ -49,8 +53,14 @@ class RunLog {
   // Checks the row for divergence, appends it and prints a progress line to stderr.
   void add(const RunRow& row);
 
-  // The run is complete: FILE.partial becomes FILE.
+  // The run is complete: the temporary becomes FILE (OutputError if it cannot).
   void finish();
+
+  // Checkpoints: the rows so far and the seconds they took; resume() writes them back into a
+  // new run's temporary, so that the run goes on from row rows() + 1.
+  void save(CheckpointWriter& out) const;
+  void resume(CheckpointReader& in);
+  long rows() const { return rows_; }
 
   double elapsed_seconds() const;
   // Seconds left after `rows_done` of `total_rows` rows took `elapsed`, the rows to come weighed
@@ -63,8 +73,11 @@ class RunLog {
   long total_rows_;
   bool quiet_;
   std::function<double(long)> row_cost_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<OutputFile> file_;
   std::chrono::steady_clock::time_point start_;
+  double seconds_before_ = 0;  // of the rows resumed from a checkpoint
+  std::string written_;        // the rows written so far, as in the file
+  long rows_ = 0;
 };
 
 }  // namespace micarl

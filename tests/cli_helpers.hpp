@@ -18,6 +18,13 @@ inline int run_trainer(const std::string& args, const std::string& out, const st
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// A bash command line (for ulimit, background processes, ...); its exit status (-1 if killed).
+inline int run_shell(const std::string& command) {
+  const std::string quoted = "'" + command + "'";  // the command must not contain single quotes
+  const int status = std::system(("/bin/bash -c " + quoted).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -37,6 +44,13 @@ inline std::string without_seconds(const std::string& path) {
   std::string out;
   for (const auto& line : read_lines(path)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
+}
+
+// True while process `pid` runs (a zombie, dead but not yet reaped, counts as ended).
+inline bool process_alive(long pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
 }
 
 inline std::vector<std::string> split_fields(const std::string& line) {
