@@ -95,8 +95,8 @@ class DeltaModel {
     if constexpr (std::is_same_v<Scalar, float>) {
       const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
       const AdamStep step = adam.begin_step();
-      kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment(),
-                                   adam.second_moment(), d_);
+      kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment_data(),
+                                   adam.second_moment_data(), d_);
       adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
       return loss;
     }
@@ -147,8 +147,8 @@ class DeltaModel {
     kernels::dot_products_bf16(d_, b, x, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, b);
     const Scalar loss = head_gradient(theta, b, actions, targets, grad);
     const AdamStep step = adam.begin_step();
-    kernels::outer_products_adam_bf16(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment(),
-                                      adam.second_moment(), d_, f_bf16_.data(), rows_bf16());
+    kernels::outer_products_adam_bf16(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment_data(),
+                                      adam.second_moment_data(), d_, f_bf16_.data(), rows_bf16());
     adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
     return loss;
 #else

@@ -71,9 +71,9 @@ int MicaRL::sample(const float* sum_head, Rng& rng) const {
 void MicaRL::ensure_capacity(int columns) {
   if (columns <= store_cols_) return;
   const Eigen::Index grown = std::max<Eigen::Index>(columns, store_cols_ + store_cols_ / 2);
-  if (store_rows_ * grown > store_.size()) {
-    Eigen::VectorXf bigger(store_rows_ * grown);
-    bigger.head(store_rows_ * state_count_) = store_.head(store_rows_ * state_count_);
+  if (std::size_t(store_rows_ * grown) > store_.size()) {
+    HugePageBuffer<float> bigger(store_rows_ * grown);
+    std::copy(store_.data(), store_.data() + store_rows_ * state_count_, bigger.data());
     store_.swap(bigger);
   }
   store_cols_ = grown;
@@ -98,13 +98,12 @@ void MicaRL::collect_transitions() {
   constexpr int kPad = 16;
   store_rows_ = (network_.feature_size() + kPad - 1) / kPad * kPad;
   store_cols_ = samples + copies + std::max(64, samples / 8);
-  if (store_rows_ * store_cols_ > store_.size()) {
+  if (std::size_t(store_rows_ * store_cols_) > store_.size()) {
     // Room for the last iteration's features from the start (pages are only touched as used).
     const Eigen::Index final_rows =
         (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kPad - 1) / kPad * kPad;
-    // (A fresh vector swapped in: Eigen's resize frees the old buffer before allocating, so a
-    // bad_alloc there left a dangling pointer that ~MicaRL freed a second time.)
-    Eigen::VectorXf(std::max(store_rows_, final_rows) * store_cols_).swap(store_);
+    // (A fresh buffer swapped in: a bad_alloc leaves the old one intact.)
+    HugePageBuffer<float>(std::max(store_rows_, final_rows) * store_cols_).swap(store_);
   }
   sum_old_.resize(network_.action_count(), store_cols_);
   state_count_ = 0;
@@ -209,7 +208,8 @@ void MicaRL::add_block() {
 
 void MicaRL::round_store() {
   store_bf16_rows_ = model_.rows_bf16();
-  store_bf16_.resize(static_cast<std::size_t>(store_bf16_rows_) * state_count_);
+  const std::size_t size = static_cast<std::size_t>(store_bf16_rows_) * state_count_;
+  if (size > store_bf16_.size()) HugePageBuffer<bf16>(size).swap(store_bf16_);
   for (int c = 0; c < state_count_; ++c) {
     bf16* column = store_bf16_.data() + c * store_bf16_rows_;
     to_bf16(store_.data() + c * store_rows_, column, store_rows_);

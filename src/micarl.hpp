@@ -20,6 +20,7 @@
 #include "delta_model.hpp"
 #include "environment_batch.hpp"
 #include "episode_returns.hpp"
+#include "huge_page_buffer.hpp"
 #include "rng.hpp"
 
 namespace micarl {
@@ -151,7 +152,7 @@ class MicaRL {
   // phi_{i-1}, one column per state: store_rows_ x store_cols_ (capacity) in a buffer kept from
   // one iteration to the next (fresh pages for 10^4 x 10^3 floats each iteration cost as much
   // as the products that read them).
-  Eigen::VectorXf store_;
+  HugePageBuffer<float> store_;
   Eigen::Index store_rows_ = 0, store_cols_ = 0;
   Eigen::MatrixXf sum_old_;   // sum head (pi_i's logits / eta) at every state
   Eigen::MatrixXf q_old_;     // Q_{i-1} at every state
@@ -170,7 +171,7 @@ class MicaRL {
   // --precision bf16: the store's columns as bf16, rows padded with zeros to a multiple of 32
   // (converted once per iteration, after the new block's initialisation has read the floats).
   void round_store();
-  std::vector<bf16> store_bf16_;
+  HugePageBuffer<bf16> store_bf16_;
   Eigen::Index store_bf16_rows_ = 0;
   std::vector<const bf16*> batch_columns_bf16_;
   const bf16* column_bf16(int state) const { return store_bf16_.data() + state * store_bf16_rows_; }

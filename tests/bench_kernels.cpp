@@ -129,7 +129,7 @@ void products() {
     for (auto& mb : minibatches) {
       const AdamStep step = adam.begin_step();
       kernels::outer_products_adam(d, batch, mb.data(), columns, g.data(), batch, step, f.data(),
-                                   adam.first_moment(), adam.second_moment(), d);
+                                   adam.first_moment_data(), adam.second_moment_data(), d);
     }
   });
   report_rate("kernel_gradient_adam_minibatch", flops, t_fused);
@@ -173,7 +173,7 @@ void products() {
     for (auto& mb : minibatches16) {
       const AdamStep step = adam.begin_step();
       kernels::outer_products_adam_bf16(d, batch, mb.data(), columns, g.data(), batch, step, f.data(),
-                                        adam.first_moment(), adam.second_moment(), d, f16.data(), d);
+                                        adam.first_moment_data(), adam.second_moment_data(), d, f16.data(), d);
     }
   });
   report_rate("kernel_gradient_adam_minibatch_bf16", flops, t_fused16);

@@ -102,7 +102,7 @@ TEST_CASE("outer_products_adam is the gradient then Adam's step, bit for bit, ov
       const AdamStep c = fused.begin_step();
 #ifdef MICARL_AVX512_KERNELS
       kernels::outer_products_adam(s.length, s.states, px.data(), s.columns, g.data(), s.states, c, p_fused.data(),
-                                   fused.first_moment(), fused.second_moment(), s.length);
+                                   fused.first_moment_data(), fused.second_moment_data(), s.length);
 #else
       kernels::outer_products<float>(s.length, s.states, px.data(), s.columns, g.data(), s.states, grad.data(), s.length);
       fused.update(c, p_fused.data(), grad.data(), 0, size);

@@ -136,7 +136,7 @@ TEST_CASE("outer_products_adam_bf16 is the bf16 gradient, Adam's step and the ro
       for (auto& v : g.reshaped()) v = static_cast<float>(rng.uniform(-1e-2, 1e-2));
       const AdamStep c = fused.begin_step();
       kernels::outer_products_adam_bf16(s.length, s.states, px.data(), s.columns, g.data(), s.states, c, p.data(),
-                                        fused.first_moment(), fused.second_moment(), s.length, p16.data(), stride16);
+                                        fused.first_moment_data(), fused.second_moment_data(), s.length, p16.data(), stride16);
       kernels::outer_products_bf16(s.length, s.states, px.data(), s.columns, g.data(), s.states, grad.data(), s.length);
       plain.step(q, grad);
     }
