@@ -55,13 +55,8 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
     for (Eigen::Index c = 0; c < m; ++c) columns_[c] = features.col(c).data();
     for (int k = first_block; k < blocks(); ++k) {
       const int d = block_input_size(k);
-#ifdef MICARL_AVX512_KERNELS
-      kernels::dot_products_packed(d, static_cast<int>(m), columns_.data(), block_size_, packed_weights_[k].data(),
-                                   features.data() + d, features.outerStride(), 1);
-#else
       kernels::dot_products<float>(d, static_cast<int>(m), columns_.data(), block_size_, block_weights_t_[k].data(), d,
                                    features.data() + d, features.outerStride(), 1);
-#endif
       auto h = features.middleRows(d, block_size_);
       h.colwise() += block_bias_[k];
       activate(activation_, h);
@@ -100,9 +95,6 @@ void CascadeQNetwork::add_block(const Eigen::Ref<const Eigen::MatrixXf>& weights
     throw std::invalid_argument("add_block: a block reads all current features and has n units");
   block_weights_t_.emplace_back(weights_t);
   block_bias_.emplace_back(bias);
-#ifdef MICARL_AVX512_KERNELS
-  packed_weights_.push_back(kernels::pack_weights(d, block_size_, block_weights_t_.back().data(), d));
-#endif
   // Pad both heads with zero columns for the new units.
   for (Eigen::MatrixXf* head : {&q_weights_, &sum_weights_}) {
     head->conservativeResize(Eigen::NoChange, d + block_size_);

@@ -89,7 +89,6 @@ class CascadeQNetwork {
   Eigen::VectorXf q_bias_, sum_bias_;
   mutable Eigen::MatrixXf scratch_;  // (m x n) block outputs before they are stored as rows
   mutable std::vector<const float*> columns_;  // the states' columns, for the kernels
-  std::vector<std::vector<float>> packed_weights_;  // each block's weights in the kernels' order (AVX-512)
 };
 
 }  // namespace micarl

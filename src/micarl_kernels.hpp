@@ -13,8 +13,6 @@
 #pragma once
 #include <Eigen/Core>
 
-#include <vector>
-
 #include "adam.hpp"
 
 #if defined(__AVX512F__) && !defined(MICARL_PORTABLE_KERNELS)
@@ -169,13 +167,6 @@ void outer_products<float>(Eigen::Index length, int count_x, const float* const*
 // Adam's step `step` on p with its moments m and v (same layout), the gradient never stored.
 void outer_products_adam(Eigen::Index length, int count_x, const float* const* x, int count_g, const float* g,
                          Eigen::Index ldg, const AdamStep& step, float* p, float* m, float* v, Eigen::Index ld);
-// The frozen blocks' weights (length x count_w, column j at w + j*ldw) repacked for
-// dot_products_packed: in the kernel's order of reading (chunk by chunk, tile by tile, 16 rows
-// of each of the tile's columns in turn), so that acting streams every block's weights from
-// memory as one sequence. The products are the same, bit for bit.
-std::vector<float> pack_weights(Eigen::Index length, int count_w, const float* w, Eigen::Index ldw);
-void dot_products_packed(Eigen::Index length, int count_x, const float* const* x, int count_w, const float* packed,
-                         float* out, Eigen::Index sb, Eigen::Index sj);
 #else
 constexpr bool kHandKernels = false;
 #endif

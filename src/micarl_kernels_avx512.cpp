@@ -51,24 +51,21 @@ inline __mmask16 tail_mask(Index rows) { return static_cast<__mmask16>((1u << ro
 // instead of 10).
 inline void in_register(__m512& v) { __asm__("" : "+v"(v)); }
 
-// BB states x JB columns over rows [r0, r1); out[b*sb + j*sj] = (add ? out : 0) + sum. The
-// weights of column j for the 16 rows of step t are at w + j*cw + t*pw: cw = ldw, pw = 16 for
-// columns as stored (w at row r0 of the first column), cw = 16, pw = 16*JB for packed weights
-// (pack_weights below: each tile's packets one after the other, one stream).
+// BB states x JB columns over rows [r0, r1); out[b*sb + j*sj] = (add ? out : 0) + sum.
 template <int BB, int JB>
-inline void dot_tile(Index r0, Index r1, const float* const* x, const float* w, Index cw, Index pw, float* out,
-                     Index sb, Index sj, bool add, const float* const* prefetch) {
+inline void dot_tile(Index r0, Index r1, const float* const* x, const float* w, Index ldw, float* out, Index sb,
+                     Index sj, bool add, const float* const* prefetch) {
   __m512 acc[BB][JB];
   for (int i = 0; i < BB; ++i)
     for (int j = 0; j < JB; ++j) acc[i][j] = _mm512_setzero_ps();
   Index r = r0;
-  for (; r + 16 <= r1; r += 16, w += pw) {
+  for (; r + 16 <= r1; r += 16) {
     __m512 xv[BB];
     for (int i = 0; i < BB; ++i) xv[i] = _mm512_loadu_ps(x[i] + r);
     if (prefetch)
       for (int i = 0; i < BB; ++i) _mm_prefetch(reinterpret_cast<const char*>(prefetch[i] + r), _MM_HINT_T0);
     for (int j = 0; j < JB; ++j) {
-      __m512 wv = _mm512_loadu_ps(w + j * cw);
+      __m512 wv = _mm512_loadu_ps(w + j * ldw + r);
       in_register(wv);
       for (int i = 0; i < BB; ++i) acc[i][j] = _mm512_fmadd_ps(xv[i], wv, acc[i][j]);
     }
@@ -78,7 +75,7 @@ inline void dot_tile(Index r0, Index r1, const float* const* x, const float* w, 
     __m512 xv[BB];
     for (int i = 0; i < BB; ++i) xv[i] = _mm512_maskz_loadu_ps(k, x[i] + r);
     for (int j = 0; j < JB; ++j) {
-      const __m512 wv = _mm512_maskz_loadu_ps(k, w + j * cw);
+      const __m512 wv = _mm512_maskz_loadu_ps(k, w + j * ldw + r);
       for (int i = 0; i < BB; ++i) acc[i][j] = _mm512_fmadd_ps(xv[i], wv, acc[i][j]);
     }
   }
@@ -91,16 +88,15 @@ inline void dot_tile(Index r0, Index r1, const float* const* x, const float* w, 
 }
 
 template <int BB>
-inline void dot_tile_columns(int jb, Index r0, Index r1, const float* const* x, const float* w, Index cw, bool packed,
-                             float* out, Index sb, Index sj, bool add, const float* const* prefetch) {
-  const Index pw = packed ? 16 * jb : 16;
+inline void dot_tile_columns(int jb, Index r0, Index r1, const float* const* x, const float* w, Index ldw, float* out,
+                             Index sb, Index sj, bool add, const float* const* prefetch) {
   switch (jb) {
-    case 6: dot_tile<BB, 6>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
-    case 5: dot_tile<BB, 5>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
-    case 4: dot_tile<BB, 4>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
-    case 3: dot_tile<BB, 3>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
-    case 2: dot_tile<BB, 2>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
-    default: dot_tile<BB, 1>(r0, r1, x, w, cw, pw, out, sb, sj, add, prefetch); break;
+    case 6: dot_tile<BB, 6>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 5: dot_tile<BB, 5>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 4: dot_tile<BB, 4>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 3: dot_tile<BB, 3>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 2: dot_tile<BB, 2>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    default: dot_tile<BB, 1>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
   }
 }
 
@@ -218,69 +214,38 @@ void outer(Index length, int count_x, const float* const* x, int count_g, const 
   if (whole < length) outer_rows_scalar(whole, length, count_x, x, count_g, g, ldg, out, ldo, adam, m, v);
 }
 
-// The dot products over chunks of rows, column tiles and state tiles (see the top of the file);
-// `packed` is pack_weights' layout, else w[j*ldw + r].
-void dot(Index length, int count_x, const float* const* x, int count_w, const float* w, Index ldw, bool packed,
-         float* out, Index sb, Index sj, bool prefetch) {
-  if (length == 0) {
-    for (int b = 0; b < count_x; ++b)
-      for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
-    return;
-  }
-  const float* tile_weights = w;  // packed: the next tile's packets
-  for (Index r0 = 0; r0 < length; r0 += kRows) {
-    const Index r1 = std::min(length, r0 + kRows);
-    const Index packets = (r1 - r0 + 15) / 16;
-    const bool add = r0 > 0;
-    for (int j = 0; j < count_w;) {
-      const int jb = tile_width(count_w, j);
-      const float* wj = packed ? tile_weights : w + j * ldw + r0;
-      const Index cw = packed ? 16 : ldw;
-      for (int b = 0; b < count_x; b += kStates) {
-        const int bb = std::min(kStates, count_x - b);
-        // On the first column tile the states come from memory: fetch the next tile's meanwhile.
-        const float* const* ahead = prefetch && j == 0 && b + 2 * kStates <= count_x ? x + b + kStates : nullptr;
-        const float* const* xb = x + b;
-        float* o = out + b * sb + j * sj;
-        switch (bb) {
-          case 4: dot_tile_columns<4>(jb, r0, r1, xb, wj, cw, packed, o, sb, sj, add, ahead); break;
-          case 3: dot_tile_columns<3>(jb, r0, r1, xb, wj, cw, packed, o, sb, sj, add, nullptr); break;
-          case 2: dot_tile_columns<2>(jb, r0, r1, xb, wj, cw, packed, o, sb, sj, add, nullptr); break;
-          default: dot_tile_columns<1>(jb, r0, r1, xb, wj, cw, packed, o, sb, sj, add, nullptr); break;
-        }
-      }
-      tile_weights += packets * 16 * jb;
-      j += jb;
-    }
-  }
-}
-
 }  // namespace
 
 template <>
 void dot_products<float>(Index length, int count_x, const float* const* x, int count_w, const float* w, Index ldw,
                          float* out, Index sb, Index sj, bool prefetch) {
-  dot(length, count_x, x, count_w, w, ldw, false, out, sb, sj, prefetch);
-}
-
-std::vector<float> pack_weights(Index length, int count_w, const float* w, Index ldw) {
-  std::vector<float> packed;
+  if (length == 0) {
+    for (int b = 0; b < count_x; ++b)
+      for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
+    return;
+  }
   for (Index r0 = 0; r0 < length; r0 += kRows) {
     const Index r1 = std::min(length, r0 + kRows);
+    const bool add = r0 > 0;
     for (int j = 0; j < count_w;) {
       const int jb = tile_width(count_w, j);
-      for (Index r = r0; r < r1; r += 16)
-        for (int c = j; c < j + jb; ++c)
-          for (Index t = r; t < r + 16; ++t) packed.push_back(t < r1 ? w[c * ldw + t] : 0.0f);
+      for (int b = 0; b < count_x; b += kStates) {
+        const int bb = std::min(kStates, count_x - b);
+        // On the first column tile the states come from memory: fetch the next tile's meanwhile.
+        const float* const* ahead = prefetch && j == 0 && b + kStates + bb <= count_x ? x + b + kStates : nullptr;
+        const float* const* xb = x + b;
+        const float* wj = w + j * ldw;
+        float* o = out + b * sb + j * sj;
+        switch (bb) {
+          case 4: dot_tile_columns<4>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead); break;
+          case 3: dot_tile_columns<3>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
+          case 2: dot_tile_columns<2>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
+          default: dot_tile_columns<1>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
+        }
+      }
       j += jb;
     }
   }
-  return packed;
-}
-
-void dot_products_packed(Index length, int count_x, const float* const* x, int count_w, const float* packed,
-                         float* out, Index sb, Index sj) {
-  dot(length, count_x, x, count_w, packed, 0, true, out, sb, sj, false);
 }
 
 template <>

@@ -168,22 +168,3 @@ TEST_CASE("a state's features do not depend on the other states of its batch (on
       CHECK((alone.col(0) - together.col(j)).cwiseAbs().maxCoeff() < 1e-5f);
   }
 }
-
-#ifdef MICARL_AVX512_KERNELS
-TEST_CASE("packed weights give the same dot products as the weights in place, bit for bit") {
-  Rng rng(106);
-  for (const Shape& s : kShapes) {
-    CAPTURE(s.length);
-    CAPTURE(s.columns);
-    const Eigen::MatrixXf x = random_matrix(s.length, s.states, rng), w = random_matrix(s.length, s.columns, rng);
-    const auto px = column_pointers(x);
-    const std::vector<float> packed = kernels::pack_weights(s.length, s.columns, w.data(), s.length);
-    Eigen::MatrixXf in_place(s.columns, s.states), from_packed(s.columns, s.states);
-    kernels::dot_products<float>(s.length, s.states, px.data(), s.columns, w.data(), s.length, in_place.data(),
-                                 in_place.outerStride(), 1, false);
-    kernels::dot_products_packed(s.length, s.states, px.data(), s.columns, packed.data(), from_packed.data(),
-                                 from_packed.outerStride(), 1);
-    CHECK((in_place.array() == from_packed.array()).all());
-  }
-}
-#endif
