@@ -25,7 +25,9 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
   const double heads = 2 * a * features;
   const double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
   const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
-  return 4 * (store + frozen + heads + trainable + per_state);    // floats
+  // --precision bf16: the store's bf16 copy (rows padded to 32) and F's, at 2 bytes a value.
+  const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + n + a)) : 0;
+  return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
 }
 
 void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {

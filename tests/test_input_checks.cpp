@@ -87,6 +87,11 @@ TEST_CASE("--n 1000000: exit 2 at once with the memory it would need, no crash")
   const double bytes = micarl::micarl_memory_bytes(s, 4, 2);
   CHECK(bytes > 4.0 * 5008 * 11266);
   CHECK(bytes < 0.5e9);
+  // --precision bf16 adds the store's bf16 copy: half the float store again.
+  s.bf16 = true;
+  const double with_copy = micarl::micarl_memory_bytes(s, 4, 2);
+  CHECK(with_copy - bytes > 2.0 * 5024 * 11266);
+  CHECK(with_copy - bytes < 2.0 * 5024 * 11400);
 }
 
 TEST_CASE("a run the system cannot give memory to: a clear message and exit 2, no crash, nothing stored") {
