@@ -74,6 +74,31 @@ TEST_CASE("a full disk: train exits 2 naming the file and the reason, the stored
   fs::remove_all(dir);
 }
 
+TEST_CASE("a really full disk (a 64 KiB tmpfs, when the tests run as root): exit 2, ENOSPC named, stored result kept") {
+  if (geteuid() != 0) {
+    MESSAGE("not root: the full-disk case is covered by the file-size limit above only");
+    return;
+  }
+  const std::string dir = fresh_directory("tmpfs");
+  if (run_shell("mount -t tmpfs -o size=64k micarl-test " + dir + " 2>/dev/null") != 0) {
+    MESSAGE("tmpfs cannot be mounted here: the full-disk case is covered by the file-size limit above only");
+    return;
+  }
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { run_shell("umount " + dir); }
+  } unmount{dir};
+  const std::string out = dir + "/run.csv";
+  { std::ofstream(out) << kStored; }
+  run_shell("dd if=/dev/zero of=" + dir + "/fill bs=4k 2>/dev/null");  // until the disk is full
+  CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 2);
+  const std::string err = read_text(kErr);
+  CHECK(err.find("cannot write ") != std::string::npos);
+  CHECK(err.find("No space left on device") != std::string::npos);
+  CHECK(read_text(out) == kStored);
+  CHECK(leftovers(dir, {"run.csv", "fill", "run.csv.checkpoint"}) == "");
+}
+
 TEST_CASE("a full disk: summarize and claims exit 2 and keep the stored mean and report") {
   const std::string dir = fresh_directory("full_other");
   write_run(dir + "/a.csv", 40, 1);
