@@ -21,6 +21,11 @@
 
 namespace micarl::kernels {
 
+// GCC 12 reports the "undefined" operand inside its own AVX-512 reduction intrinsics (which
+// Eigen's predux uses) as uninitialized, once per instantiation.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+
 namespace detail {
 
 template <class Scalar>
@@ -152,6 +157,8 @@ void outer_products(Eigen::Index length, int count_x, const Scalar* const* x, in
     default: break;
   }
 }
+
+#pragma GCC diagnostic pop
 
 // True when the float products are the hand-written AVX-512 kernels: then they are used for
 // every shape, and the weight gradient can be fused with Adam's step (outer_products_adam).
