@@ -85,7 +85,7 @@ test: deps
 # The portable kernels (as on a machine without AVX-512), tested in-process: the kernels, MicaRL's
 # mathematics and the optimizers (the command-line tests exercise build/micarl, not this build).
 test-portable: deps
-	@$(MAKE) --no-print-directory PORTABLE=1 build-portable/tests
+	@$(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests
 	@set -o pipefail; build-portable/tests -sf='*test_kernels*,*test_micarl.cpp,*test_optimizers*' \
 	  | tee build-portable/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
