@@ -49,7 +49,7 @@ help:
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
-	@echo "make clean         remove build/"
+	@echo "make clean         remove build/ and build-portable/"
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
