@@ -116,10 +116,9 @@ class DeltaModel {
   }
 
   // --- --precision bf16 (float only): the products read bf16 columns of the old features
-  // (rows padded with zeros to a multiple of 32) and F rounded to bf16 (weights_bf16(), same
+  // (rows padded with zeros to a multiple of 32) and F rounded to bf16 (f_bf16_, same
   // padding), accumulating in float; theta, the heads and Adam stay float. ---
   Eigen::Index rows_bf16() const { return (Eigen::Index(d_) + 31) / 32 * 32; }
-  const bf16* weights_bf16() const { return f_bf16_.data(); }
   // F_bf16 <- bf16(F) (after theta was set other than by train_step_bf16).
   void round_weights(const Scalar* theta) {
     const Eigen::Index rows = rows_bf16();

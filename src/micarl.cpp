@@ -219,23 +219,19 @@ void MicaRL::round_store() {
 }
 
 void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
-  if (settings_.bf16) {  // groups of 64 states, as for float below
-    std::vector<const bf16*>& columns = batch_columns_bf16_;
-    for (int first = 0; first < state_count_; first += 64) {
-      const int count = std::min(64, state_count_ - first);
-      columns.resize(count);
-      for (int j = 0; j < count; ++j) columns[j] = column_bf16(first + j);
-      model_.values_bf16(theta_.data(), columns.data(), count, out.middleCols(first, count));
-    }
-    return;
-  }
-  // States per product: with the AVX-512 kernels, 64 (a chunk of rows of 64 columns stays in the
-  // second-level cache while every weight column reads it, so the store streams from memory
-  // once); for Eigen's product, 512 (keeps the workspace small).
+  // States per product: with the AVX-512 kernels (float or bf16), 64 (a chunk of rows of 64
+  // columns stays in the second-level cache while every weight column reads it, so the store
+  // streams from memory once); for Eigen's product, 512 (keeps the workspace small).
   const int kChunk = kernels::kHandKernels ? 64 : 512;
   for (int first = 0; first < state_count_; first += kChunk) {
     const int count = std::min(kChunk, state_count_ - first);
-    model_.values(theta_.data(), state_features().middleCols(first, count), out.middleCols(first, count));
+    if (settings_.bf16) {
+      value_columns_bf16_.resize(count);
+      for (int j = 0; j < count; ++j) value_columns_bf16_[j] = column_bf16(first + j);
+      model_.values_bf16(theta_.data(), value_columns_bf16_.data(), count, out.middleCols(first, count));
+    } else {
+      model_.values(theta_.data(), state_features().middleCols(first, count), out.middleCols(first, count));
+    }
   }
 }
 

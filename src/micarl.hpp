@@ -173,7 +173,8 @@ class MicaRL {
   void round_store();
   HugePageBuffer<bf16> store_bf16_;
   Eigen::Index store_bf16_rows_ = 0;
-  std::vector<const bf16*> batch_columns_bf16_;
+  std::vector<const bf16*> batch_columns_bf16_;  // a minibatch's columns
+  std::vector<const bf16*> value_columns_bf16_;  // a group of stored states' columns (delta_values)
   const bf16* column_bf16(int state) const { return store_bf16_.data() + state * store_bf16_rows_; }
 };
 
