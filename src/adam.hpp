@@ -23,6 +23,13 @@ struct AdamSettings {
 // p - (step_size*m) / (sqrt(v)/sqrt_bc2 + eps).
 struct AdamStep {
   float b1, b2, one_minus_b1, one_minus_b2, step_size, sqrt_bc2, eps;
+
+  // One element: its moments and parameter, from its gradient g.
+  void apply(float& p, float& m, float& v, float g) const {
+    m = b1 * m + one_minus_b1 * g;
+    v = b2 * v + one_minus_b2 * (g * g);
+    p -= step_size * m / (std::sqrt(v) / sqrt_bc2 + eps);
+  }
 };
 
 class Adam {
@@ -76,14 +83,7 @@ class Adam {
               Eigen::Index count) {
     float* __restrict m = m_.data();
     float* __restrict v = v_.data();
-    for (Eigen::Index i = first; i < first + count; ++i) {
-      const float g = grad[i];
-      const float mi = c.b1 * m[i] + c.one_minus_b1 * g;
-      const float vi = c.b2 * v[i] + c.one_minus_b2 * (g * g);
-      m[i] = mi;
-      v[i] = vi;
-      params[i] -= c.step_size * mi / (std::sqrt(vi) / c.sqrt_bc2 + c.eps);
-    }
+    for (Eigen::Index i = first; i < first + count; ++i) c.apply(params[i], m[i], v[i], grad[i]);
   }
 
   // One whole step.

@@ -181,10 +181,7 @@ void outer_rows_scalar(Index r0, Index length, int count_x, const float* const* 
         out[at] = s;
         continue;
       }
-      const AdamStep& c = *adam;
-      m[at] = c.b1 * m[at] + c.one_minus_b1 * s;
-      v[at] = c.b2 * v[at] + c.one_minus_b2 * (s * s);
-      out[at] -= c.step_size * m[at] / (std::sqrt(v[at]) / c.sqrt_bc2 + c.eps);
+      adam->apply(out[at], m[at], v[at], s);
     }
 }
 
