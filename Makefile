@@ -71,6 +71,18 @@ BENCH_OBJ := $(patsubst %.cpp,$(BUILD)/obj/%.o,tests/bench.cpp $(wildcard tests/
 $(BUILD)/bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 
+# The provenance of every stored result (src/provenance.cpp) names the source this binary was built
+# from: its object is rebuilt whenever another one is, with the commit, whether src/, envs/ or this
+# Makefile had uncommitted changes, a hash of those files, the flags and what -march=native meant.
+SOURCE_FILES := $(sort $(wildcard src/*.cpp src/*.hpp envs/*.cpp envs/*.hpp)) Makefile
+$(BUILD)/obj/src/provenance.o: $(filter-out $(BUILD)/obj/src/provenance.o,$(LIB_OBJ)) $(BUILD)/obj/src/main.o
+$(BUILD)/obj/src/provenance.o: CPPFLAGS += \
+  -DMICARL_SOURCE_COMMIT='"$(shell git rev-parse HEAD 2>/dev/null || echo unknown)"' \
+  -DMICARL_SOURCE_DIRTY='"$(shell git status --porcelain -- src envs Makefile 2>/dev/null | grep -q . && echo yes || echo no)"' \
+  -DMICARL_SOURCE_SHA256='"$(shell cat $(SOURCE_FILES) | sha256sum | cut -c1-64)"' \
+  -DMICARL_CXXFLAGS='"$(strip $(CXXFLAGS))"' \
+  -DMICARL_MARCH='"$(shell $(CXX) $(CXXFLAGS) -Q --help=target 2>/dev/null | awk '$$1 == "-march=" { print $$2; exit }')"'
+
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c -o $@ $<

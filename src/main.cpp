@@ -21,6 +21,7 @@
 #include "checkpoint.hpp"
 #include "claims.hpp"
 #include "input_checks.hpp"
+#include "provenance.hpp"
 #include "environment.hpp"
 #include "replay.hpp"
 #include "run_log.hpp"
@@ -181,6 +182,7 @@ int main(int argc, char** argv) {
   // instead of killing the process with SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);
   const std::string command = argv[1];
+  record_command_line(argc, argv);
   try {
     if (command == "train") return train(argc - 1, argv + 1);
     if (command == "replay") return replay_command(argc - 1, argv + 1);

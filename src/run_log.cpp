@@ -1,5 +1,7 @@
 #include "run_log.hpp"
 
+#include "provenance.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -54,6 +56,7 @@ void RunLog::resume(CheckpointReader& in) {
   written_ = in.get_string();
   rows_ = static_cast<long>(in.get_value<std::int64_t>());
   seconds_before_ = in.get_value<double>();
+  resumed_ = true;
   start_ = std::chrono::steady_clock::now();
   if (file_) {
     file_->write(written_);
@@ -97,6 +100,10 @@ void RunLog::add(const RunRow& row) {
 
 void RunLog::finish() {
   if (!file_) return;
+  // RESULT.provenance first: a results file under its final name always has its provenance.
+  OutputFile provenance(provenance_path(path_));
+  provenance.write(provenance_text(elapsed_seconds(), resumed_));
+  provenance.commit();
   file_->commit();
   file_.reset();
 }

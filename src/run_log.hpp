@@ -53,7 +53,8 @@ class RunLog {
   // Checks the row for divergence, appends it and prints a progress line to stderr.
   void add(const RunRow& row);
 
-  // The run is complete: the temporary becomes FILE (OutputError if it cannot).
+  // The run is complete: its provenance is written beside FILE (src/provenance.hpp), then the
+  // temporary becomes FILE (OutputError if either cannot).
   void finish();
 
   // Checkpoints: the rows so far and the seconds they took; resume() writes them back into a
@@ -76,6 +77,7 @@ class RunLog {
   std::unique_ptr<OutputFile> file_;
   std::chrono::steady_clock::time_point start_;
   double seconds_before_ = 0;  // of the rows resumed from a checkpoint
+  bool resumed_ = false;
   std::string written_;        // the rows written so far, as in the file
   long rows_ = 0;
 };

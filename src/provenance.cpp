@@ -1,0 +1,150 @@
+#include "provenance.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+
+// Set by the Makefile for this file only (src/provenance.o is rebuilt whenever another object
+// is): the source's commit and state, a hash of the source files, the compiler's flags.
+#ifndef MICARL_SOURCE_COMMIT
+#define MICARL_SOURCE_COMMIT "unknown"
+#endif
+#ifndef MICARL_SOURCE_DIRTY
+#define MICARL_SOURCE_DIRTY "unknown"
+#endif
+#ifndef MICARL_SOURCE_SHA256
+#define MICARL_SOURCE_SHA256 "unknown"
+#endif
+#ifndef MICARL_CXXFLAGS
+#define MICARL_CXXFLAGS "unknown"
+#endif
+#ifndef MICARL_MARCH
+#define MICARL_MARCH "unknown"
+#endif
+
+namespace micarl {
+namespace {
+
+std::string& command_line() {
+  static std::string text;
+  return text;
+}
+
+// A word of the command line as a POSIX shell reads it back.
+std::string shell_quoted(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                              "_-+=./:,@%") == std::string::npos)
+    return word;
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// A value on one line: a newline or carriage return in it becomes a space.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+void record_command_line(int argc, char** argv) {
+  std::string text;
+  for (int i = 0; i < argc; ++i) text += (i ? " " : "") + shell_quoted(argv[i]);
+  command_line() = text;
+}
+
+std::string build_isa() {
+  std::string isa =
+#if defined(__x86_64__)
+      "x86-64";
+#elif defined(__aarch64__)
+      "aarch64";
+#else
+      "other";
+#endif
+  // Only the extensions that change which code the compiler or the kernels emit.
+#ifdef __SSE4_2__
+  isa += "+sse4.2";
+#endif
+#ifdef __AVX2__
+  isa += "+avx2";
+#endif
+#ifdef __FMA__
+  isa += "+fma";
+#endif
+#ifdef __AVX512F__
+  isa += "+avx512f";
+#endif
+#ifdef __AVX512BW__
+  isa += "+avx512bw";
+#endif
+#ifdef __AVX512DQ__
+  isa += "+avx512dq";
+#endif
+#ifdef __AVX512VL__
+  isa += "+avx512vl";
+#endif
+#ifdef __AVX512BF16__
+  isa += "+avx512bf16";
+#endif
+#ifdef MICARL_PORTABLE_KERNELS
+  isa += "+portable-kernels";
+#endif
+  return isa;
+}
+
+std::string provenance_text(double wall_seconds, bool resumed) {
+  std::ostringstream out;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.1f", wall_seconds);
+  out << "# Where this result comes from (written by build/micarl when the run completed).\n"
+      << "source_commit = " << MICARL_SOURCE_COMMIT << "\n"
+      << "source_uncommitted_changes = " << MICARL_SOURCE_DIRTY << "\n"
+      << "source_sha256 = " << MICARL_SOURCE_SHA256 << "\n"
+#ifdef __clang__
+      << "compiler = clang " << one_line(__VERSION__) << "\n"
+#else
+      << "compiler = g++ " << one_line(__VERSION__) << "\n"
+#endif
+      << "cxxflags = " << MICARL_CXXFLAGS << "\n"
+      << "march = " << MICARL_MARCH << "\n"
+      << "isa = " << build_isa() << "\n"
+      << "cpu = " << one_line(cpu_model()) << "\n"
+      << "finished = " << utc_now() << "\n"
+      << "wall_seconds = " << seconds << "\n"
+      << "resumed_from_checkpoint = " << (resumed ? "yes" : "no") << "\n"
+      << "command = " << one_line(command_line()) << "\n";
+  return out.str();
+}
+
+std::string provenance_path(const std::string& results_path) {
+  const std::string ext = ".csv";
+  if (results_path.size() > ext.size() && results_path.compare(results_path.size() - ext.size(), ext.size(), ext) == 0)
+    return results_path.substr(0, results_path.size() - ext.size()) + ".provenance";
+  return results_path + ".provenance";
+}
+
+}  // namespace micarl

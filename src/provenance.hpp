@@ -1,0 +1,27 @@
+// Where a stored result comes from: RESULT.provenance beside each results CSV.
+//
+// Plain "key = value" lines (an INI file without sections): the source the binary was built from
+// (git commit, whether the tree had uncommitted changes, and a hash of the source files), the
+// compiler and its flags, the instruction set the binary was built for, the CPU the run ran
+// on, when it ran and for how long, and the exact command line. `make check-results` reads
+// `isa` to decide whether a byte-for-byte comparison is expected on this machine.
+#pragma once
+#include <string>
+
+namespace micarl {
+
+// The command line of this process, recorded once by main().
+void record_command_line(int argc, char** argv);
+
+// The instruction-set level this binary was compiled for ("x86-64+avx2+fma+avx512f+...", from
+// the compiler's predefined macros): two binaries with the same level and source compute the
+// same bytes.
+std::string build_isa();
+
+// The provenance text of a run that took `wall_seconds` (resumed: it went on from a checkpoint).
+std::string provenance_text(double wall_seconds, bool resumed);
+
+// RESULT.csv -> RESULT.provenance (any other name: NAME.provenance).
+std::string provenance_path(const std::string& results_path);
+
+}  // namespace micarl
