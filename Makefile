@@ -47,6 +47,7 @@ help:
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
+	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/"
@@ -151,6 +152,16 @@ runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
 PRECISION_CONFIGS := micarl-CartPole-v1-n10-eta0.1 micarl-Acrobot-v1-n50-eta1
 .PHONY: ablation-precision
 ablation-precision: $(call means_of,$(PRECISION_CONFIGS) $(PRECISION_CONFIGS:%=%-bf16))
+
+# The package's own choices against the authors' (issue 9), five seeds each; each pair's verdict
+# is in results/claims.md. The default side of each pair is a configuration of the paper itself.
+# MountainCar first: its runs are the longest.
+ABLATIONS := micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.1:envs1 \
+             micarl-Acrobot-v1-n10-eta1:envs1 micarl-CartPole-v1-n10-eta0.1:scale-s \
+             micarl-Acrobot-v1-n10-eta1:scale-s micarl-CartPole-v1-n10-eta0.1:E65
+ABLATION_CONFIGS := $(foreach a,$(ABLATIONS),$(subst :,-,$a) $(firstword $(subst :, ,$a)))
+.PHONY: ablations
+ablations: $(call means_of,$(ABLATION_CONFIGS))
 
 # The sweep (Sec. 5): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv, settings from the name.
 SWEEP_N   := 10 20 50

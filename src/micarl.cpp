@@ -195,8 +195,11 @@ void MicaRL::add_block() {
   for (int j = 0; j < n; ++j) b[j] = static_cast<float>(init_rng_.uniform(-bound, bound));
 
   // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
-  // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1.
-  const Eigen::MatrixXf u = state_features().transpose() * w;  // (states x n)
+  // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1. "This
+  // iteration's states": every stored one, or (--scale-states s) the transitions' states s.
+  const Eigen::MatrixXf u = settings_.scale_over_s
+                                ? Eigen::MatrixXf(state_features()(Eigen::all, transitions_.state).transpose() * w)
+                                : Eigen::MatrixXf(state_features().transpose() * w);  // (states x n)
   for (int j = 0; j < n; ++j) {
     const float top = u.col(j).cwiseAbs().maxCoeff();
     const float scale = top > 0 ? 1.0f / (2.0f * top) : 1.0f;
@@ -379,7 +382,11 @@ void add_micarl_options(po::options_description& o) {
       ("precision", po::value<std::string>()->default_value("fp32"),
        "fp32|bf16: the inputs of training's products (feature store, block and delta weights) as float, or "
        "rounded to bfloat16 with float sums (master weights, heads, Adam and acting stay float; needs a CPU "
-       "with AVX512_BF16)");
+       "with AVX512_BF16)")
+      ("scale-states", po::value<std::string>()->default_value("all"),
+       "all|s: the states whose pre-activations scale and centre a new unit: every state stored in the "
+       "iteration (s, the last s' of each copy, reset states), or the transitions' states s only (the "
+       "authors' code)");
 }
 
 void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
@@ -452,6 +459,10 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
   if (s.bf16 && !kBf16Kernels)
     throw ConfigError("--precision bf16 needs the bf16 kernels: this binary was built for a CPU without "
                       "AVX512_BF16 (use fp32, or build with -march for a CPU that has it)");
+  const std::string scale_states = vm["scale-states"].as<std::string>();
+  if (scale_states != "all" && scale_states != "s")
+    throw ConfigError("--scale-states must be all or s (got '" + scale_states + "')");
+  s.scale_over_s = scale_states == "s";
   try {
     s.activation = parse_activation(vm["activation"].as<std::string>());
   } catch (const std::invalid_argument& e) {

@@ -40,6 +40,10 @@ struct MicaRLSettings {
   Activation activation = Activation::tanh;
   int envs = 16;             // K environment copies stepped together (1: the paper's sampling)
   bool bf16 = false;         // --precision bf16: training's products on bf16 inputs (float sums)
+  // --scale-states: the states over which a new unit's scale and bias are computed (add_block):
+  // false, every stored state of the iteration (s, the last s' of each copy and reset states);
+  // true, the transitions' states s only (the authors' code).
+  bool scale_over_s = false;
 };
 
 // The iteration's transitions (s, a, r, s', a', terminated). States are column indices into the

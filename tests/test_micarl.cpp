@@ -290,28 +290,42 @@ TEST_CASE("collection: a' is drawn at s' and executed next, truncation bootstrap
 }
 
 TEST_CASE("the new units' pre-activations start centered and within ±1 on the iteration's states") {
-  MicaRLSettings s = small_settings();
-  s.block_size = 6;
-  MicaRL agent("CartPole-v1", s, 19);
-  agent.iterate();
-  agent.collect_transitions();
-  agent.add_block();
-  auto& model = agent.delta_model();
-  float* theta = agent.delta_parameters().data();
-  Eigen::MatrixXf u = agent.state_features().transpose() * model.block_weights_t(theta);
-  u.rowwise() += model.block_bias(theta).transpose();
-  for (int j = 0; j < s.block_size; ++j) {
-    CAPTURE(j);
-    CHECK(std::abs(u.col(j).cast<double>().mean()) < 1e-5);
-    CHECK(u.col(j).cwiseAbs().maxCoeff() <= 1.0f + 1e-5f);
-    // the scale is set by the largest |w . phi|: exactly 1/2 before the bias
-    const Eigen::VectorXf wphi = u.col(j).array() - model.block_bias(theta)[j];
-    CHECK(wphi.cwiseAbs().maxCoeff() == doctest::Approx(0.5).epsilon(1e-5));
+  // --scale-states all: over every stored state; s: over the transitions' states s only (a
+  // subset, so the other states may fall outside ±1 and the mean over all is not zero).
+  for (const bool over_s : {false, true}) {
+    CAPTURE(over_s);
+    MicaRLSettings s = small_settings();
+    s.block_size = 6;
+    s.scale_over_s = over_s;
+    MicaRL agent("CartPole-v1", s, 19);
+    agent.iterate();
+    agent.collect_transitions();
+    agent.add_block();
+    auto& model = agent.delta_model();
+    float* theta = agent.delta_parameters().data();
+    const Eigen::MatrixXf all = agent.state_features();
+    const Eigen::MatrixXf states = over_s ? Eigen::MatrixXf(all(Eigen::all, agent.transitions().state)) : all;
+    REQUIRE(states.cols() == (over_s ? agent.transitions().size() : all.cols()));
+    Eigen::MatrixXf u = states.transpose() * model.block_weights_t(theta);
+    u.rowwise() += model.block_bias(theta).transpose();
+    Eigen::MatrixXf u_all = all.transpose() * model.block_weights_t(theta);
+    u_all.rowwise() += model.block_bias(theta).transpose();
+    bool some_mean_differs = false;
+    for (int j = 0; j < s.block_size; ++j) {
+      CAPTURE(j);
+      CHECK(std::abs(u.col(j).cast<double>().mean()) < 1e-5);
+      CHECK(u.col(j).cwiseAbs().maxCoeff() <= 1.0f + 1e-5f);
+      // the scale is set by the largest |w . phi|: exactly 1/2 before the bias
+      const Eigen::VectorXf wphi = u.col(j).array() - model.block_bias(theta)[j];
+      CHECK(wphi.cwiseAbs().maxCoeff() == doctest::Approx(0.5).epsilon(1e-5));
+      some_mean_differs |= std::abs(u_all.col(j).cast<double>().mean()) > 1e-4;
+    }
+    CHECK(some_mean_differs == over_s);  // the two choices do give different units
+    // The delta head starts at zero: delta^0 = 0.
+    CHECK(model.delta_old_t(theta).cwiseAbs().maxCoeff() == 0);
+    CHECK(model.delta_new(theta).cwiseAbs().maxCoeff() == 0);
+    CHECK(model.delta_bias(theta).cwiseAbs().maxCoeff() == 0);
   }
-  // The delta head starts at zero: delta^0 = 0.
-  CHECK(model.delta_old_t(theta).cwiseAbs().maxCoeff() == 0);
-  CHECK(model.delta_new(theta).cwiseAbs().maxCoeff() == 0);
-  CHECK(model.delta_bias(theta).cwiseAbs().maxCoeff() == 0);
 }
 
 TEST_CASE("a NaN in the network stops the run with Divergence") {
