@@ -1,8 +1,11 @@
 #include "results_table.hpp"
 
+#include "seed_statistics.hpp"
+
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -118,6 +121,8 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
     measured.push_back(static_cast<int>(k));
     out.columns.push_back(first.columns[k] + "_mean");
     out.columns.push_back(first.columns[k] + "_std");
+    out.columns.push_back(first.columns[k] + "_ci_low");
+    out.columns.push_back(first.columns[k] + "_ci_high");
   }
   out.columns.push_back("runs");
   for (size_t r = 0; r < first.rows.size(); ++r) {
@@ -137,6 +142,13 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
         if (!std::isnan(run.rows[r][k])) sum2 += (run.rows[r][k] - mean) * (run.rows[r][k] - mean);
       row.push_back(mean);
       row.push_back(count ? std::sqrt(sum2 / count) : NAN);
+      // The 95% bootstrap interval of that mean (src/seed_statistics.hpp); NaN below two runs.
+      std::vector<double> present;
+      for (const auto& run : runs)
+        if (!std::isnan(run.rows[r][k])) present.push_back(run.rows[r][k]);
+      const Interval ci = present.size() >= 2 ? bootstrap_mean_interval(present) : Interval{NAN, NAN};
+      row.push_back(ci.low);
+      row.push_back(ci.high);
     }
     row.push_back(static_cast<double>(runs.size()));
     out.rows.push_back(std::move(row));
@@ -154,5 +166,21 @@ void write_results(const ResultsTable& table, const std::string& path) {
   }
   write_file_atomically(path, text);
 }
+
+double window_mean(const ResultsTable& run, const std::string& column, long first, long last) {
+  const auto v = run.values(column);
+  const long n = static_cast<long>(v.size());
+  if (first < 0) first += n;
+  if (last <= 0) last += n;
+  first = std::max(0L, first);
+  last = std::min(n, last);
+  double sum = 0;
+  long count = 0;
+  for (long k = first; k < last; ++k)
+    if (!std::isnan(v[k])) sum += v[k], ++count;
+  return count ? sum / count : NAN;
+}
+
+double final_value(const ResultsTable& run, const std::string& column) { return window_mean(run, column, -kFinalRows, 0); }
 
 }  // namespace micarl

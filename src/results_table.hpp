@@ -27,9 +27,18 @@ struct ResultsTable {
 ResultsTable read_results(const std::string& path);
 
 // Seeds of one configuration: every file must have the same steps column. Output columns are
-// iteration, steps, then NAME_mean and NAME_std for each measured column, and runs.
+// iteration, steps, then for each measured column NAME_mean, NAME_std (population standard
+// deviation) and NAME_ci_low, NAME_ci_high (95% bootstrap interval of the mean over the runs,
+// NaN with fewer than two), and runs.
 ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs);
 
 void write_results(const ResultsTable& table, const std::string& path);  // atomic, like RunLog
+
+// Mean of COLUMN over rows [first, last) of one run (negative: counted from the end), rows where
+// it is NaN skipped (NaN if all are).
+double window_mean(const ResultsTable& run, const std::string& column, long first, long last);
+// A run's final value of COLUMN: the mean of its last 10 rows (the last 100 000 steps).
+constexpr long kFinalRows = 10;
+double final_value(const ResultsTable& run, const std::string& column);
 
 }  // namespace micarl

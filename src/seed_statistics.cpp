@@ -73,14 +73,22 @@ Interval bootstrap_interval(const std::vector<int>& sizes, const std::function<d
   return {quantile_of_sorted(values, tail), quantile_of_sorted(values, 1 - tail)};
 }
 
+Interval bootstrap_mean_interval(const std::vector<double>& values, int resamples) {
+  const double n = static_cast<double>(values.size());
+  return bootstrap_interval({static_cast<int>(values.size())}, [&](const SeedDraw& d) {
+    double sum = 0;
+    for (int k : d[0]) sum += values[static_cast<size_t>(k)];
+    return sum / n;
+  }, resamples);
+}
+
 SeedSummary summarize_seeds(const std::vector<double>& values) {
   SeedSummary s;
   s.values = values;
   s.mean = mean_of(values);
   s.median = median_of(values);
   s.iqm = interquartile_mean(values);
-  s.mean_interval = bootstrap_interval({static_cast<int>(values.size())},
-                                       [&](const SeedDraw& d) { return mean_of(pick(values, d[0])); });
+  s.mean_interval = bootstrap_mean_interval(values);
   return s;
 }
 

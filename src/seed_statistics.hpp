@@ -40,6 +40,10 @@ using SeedDraw = std::vector<std::vector<int>>;
 Interval bootstrap_interval(const std::vector<int>& sizes, const std::function<double(const SeedDraw&)>& statistic,
                             int resamples = kBootstrapResamples, double level = 0.95);
 
+// bootstrap_interval of the mean of `values`, without a copy per resample (the figures' shading
+// needs one per row and column).
+Interval bootstrap_mean_interval(const std::vector<double>& values, int resamples = kBootstrapResamples);
+
 // The identity draw: every group's seeds once, in order (the statistic's own estimate).
 SeedDraw all_seeds(const std::vector<int>& sizes);
 

@@ -1,30 +1,150 @@
-// `micarl summarize --out MEAN.csv RUN.csv...`: the mean and standard deviation over seeds of
-// one configuration, row by row, for the figures.
+// `micarl summarize`: what the figures and the report read from the stored runs.
+//   micarl summarize --out MEAN.csv RUN.csv...
+//       the mean curve of one configuration's seeds, row by row (mean, std and the bootstrap
+//       interval of the mean), and on standard output each measured column's final value per
+//       seed with its mean, median, IQM and 95% bootstrap interval;
+//   micarl summarize --final FINAL.csv [--seeds-out SEEDS.csv] [--results DIR]
+//       the final values of every configuration stored under DIR/runs: one row per
+//       configuration in FINAL.csv, one row per seed in SEEDS.csv (for the final-value figure).
 #include <boost/program_options.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <map>
+#include <regex>
 
 #include "command_line.hpp"
 #include "input_checks.hpp"
+#include "output_file.hpp"
 #include "results_table.hpp"
+#include "run_log.hpp"
+#include "seed_statistics.hpp"
 #include "summarize_command.hpp"
 
 namespace micarl {
 
+namespace {
+
+// The columns whose final value is summarised, in the order of the tables.
+const std::vector<std::string> kFinalColumns = {"reward", "eval_reward", "loss", "entropy", "kl"};
+
+std::string directory_name(const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.has_parent_path() ? p.parent_path().filename().string() : std::string(".");
+}
+
+// The final value of `column` in every run (NaN where a run has none), and its summary over the
+// runs that have one.
+struct FinalColumn {
+  std::vector<double> per_run;
+  SeedSummary summary;
+  bool defined = false;  // some run has a value
+};
+FinalColumn final_column(const std::vector<ResultsTable>& runs, const std::string& column) {
+  FinalColumn f;
+  std::vector<double> present;
+  for (const auto& run : runs) {
+    const double x = final_value(run, column);
+    f.per_run.push_back(x);
+    if (!std::isnan(x)) present.push_back(x);
+  }
+  f.defined = !present.empty();
+  if (f.defined) f.summary = summarize_seeds(present);
+  if (present.size() < 2) f.summary.mean_interval = {NAN, NAN};  // one value has no spread to resample
+  return f;
+}
+
+void print_final_values(const std::string& config, const std::vector<ResultsTable>& runs) {
+  std::printf("%s (%zu runs): final values (each run's mean over its last %ld rows)\n", config.c_str(), runs.size(), kFinalRows);
+  for (const auto& column : kFinalColumns) {
+    const FinalColumn f = final_column(runs, column);
+    if (!f.defined) continue;
+    std::string seeds;
+    for (double x : f.per_run) seeds += " " + csv_number(x);
+    std::printf("  %-11s per run%s | mean %s, median %s, IQM %s, 95%% interval of the mean [%s, %s]\n", column.c_str(),
+                seeds.c_str(), csv_number(f.summary.mean).c_str(), csv_number(f.summary.median).c_str(),
+                csv_number(f.summary.iqm).c_str(), csv_number(f.summary.mean_interval.low).c_str(),
+                csv_number(f.summary.mean_interval.high).c_str());
+  }
+}
+
+// Every configuration under RUNS_DIR: a directory holding seedK.csv files (the sweep's are one
+// level deeper), named by its path below RUNS_DIR, with its runs in seed order.
+std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::vector<std::pair<int, std::string>>> found;
+  if (!fs::is_directory(runs_dir)) throw std::invalid_argument("--results: no directory " + runs_dir);
+  const std::regex seed_file("seed([0-9]+)\\.csv");
+  for (const auto& entry : fs::recursive_directory_iterator(runs_dir)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || !std::regex_match(name, m, seed_file)) continue;
+    const std::string config = fs::relative(entry.path().parent_path(), runs_dir).generic_string();
+    found[config].emplace_back(std::stoi(m[1]), entry.path().string());
+  }
+  for (auto& [config, runs] : found) std::sort(runs.begin(), runs.end());
+  return found;
+}
+
+void write_final_tables(const std::string& results_dir, const std::string& final_path, const std::string& seeds_path) {
+  std::string table = "config,runs";
+  for (const auto& c : kFinalColumns)
+    for (const char* stat : {"mean", "median", "iqm", "ci_low", "ci_high"}) table += "," + c + "_" + stat;
+  table += "\n";
+  std::string seeds = "config,seed";
+  for (const auto& c : kFinalColumns) seeds += "," + c;
+  seeds += "\n";
+  for (const auto& [config, files] : stored_configurations(results_dir + "/runs")) {
+    std::vector<ResultsTable> runs;
+    for (const auto& [seed, path] : files) runs.push_back(read_results(path));  // malformed: an error naming the file
+    std::vector<FinalColumn> columns;
+    for (const auto& c : kFinalColumns) columns.push_back(final_column(runs, c));
+    table += config + "," + std::to_string(runs.size());
+    for (const auto& f : columns)
+      for (double x : {f.summary.mean, f.summary.median, f.summary.iqm, f.summary.mean_interval.low, f.summary.mean_interval.high})
+        table += "," + csv_number(f.defined ? x : NAN);
+    table += "\n";
+    for (size_t r = 0; r < runs.size(); ++r) {
+      seeds += config + "," + std::to_string(files[r].first);
+      for (const auto& f : columns) seeds += "," + csv_number(f.per_run[r]);
+      seeds += "\n";
+    }
+  }
+  write_file_atomically(final_path, table);
+  if (!seeds_path.empty()) write_file_atomically(seeds_path, seeds);
+}
+
+}  // namespace
+
 int summarize_command(int argc, char** argv) {
   namespace po = boost::program_options;
-  std::string out;
+  std::string out, final_table, seeds_out, results = "results";
   std::vector<std::string> runs;
-  po::options_description options("micarl summarize: mean and std over runs of one configuration");
-  options.add_options()("help,h", "this list")("out", po::value(&out)->required(), "output CSV")(
-      "runs", po::value(&runs)->multitoken(), "results files (positional)");
+  po::options_description options("micarl summarize: what the figures and the report read from the stored runs");
+  options.add_options()("help,h", "this list")("out", po::value(&out), "mean curve CSV of the RUN.csv files given")(
+      "runs", po::value(&runs)->multitoken(), "results files of one configuration (positional)")(
+      "final", po::value(&final_table), "instead: the final-value table of every configuration under RESULTS/runs")(
+      "seeds-out", po::value(&seeds_out), "with --final: the final values of every run, one row each")(
+      "results", po::value(&results)->default_value("results"), "with --final: the results folder");
   po::positional_options_description positional;
   positional.add("runs", -1);
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm, positional)) return 0;
+  if (!final_table.empty()) {
+    if (!out.empty() || !runs.empty()) throw std::invalid_argument("--final reads every stored run itself: give no --out or runs");
+    check_output_path("--final", final_table, {});
+    if (!seeds_out.empty()) check_output_path("--seeds-out", seeds_out, {});
+    write_final_tables(results, final_table, seeds_out);
+    return 0;
+  }
+  if (out.empty()) throw std::invalid_argument("the option '--out' is required (or --final)");
   check_output_path("--out", out, runs);  // before reading: `--out a.csv a.csv b.csv` would destroy run a
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
   write_results(mean_over_runs(tables), out);
+  if (!tables.empty()) print_final_values(directory_name(runs.front()), tables);
   return 0;
 }
 
