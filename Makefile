@@ -48,7 +48,7 @@ help:
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
-	@echo "make claims        results/claims.md: a verdict on each claim from the stored runs"
+	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/"
 
@@ -188,9 +188,14 @@ results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl
 	$(BUILD)/micarl summarize --out $@ $^
 
 # A verdict on each claim of the paper, from whatever runs are stored (missing ones: "not run").
+# and the final value of every stored configuration: results/final.csv (mean, median, IQM and
+# the 95% bootstrap interval over seeds, a row per configuration), results/final_seeds.csv (a
+# row per run).
 claims: | $(BUILD)/micarl
 	$(BUILD)/micarl claims --results results --out results/claims.md \
-	  --best $(foreach e,$(ENVS),$e=$(BEST_$e))
+	  --best $(foreach e,$(ENVS),$e=$(BEST_$e)) \
+	  --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
+	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv --results results
 
 figures: figure-zoom figure-4env figure-n
 figure-zoom: figures/zoom.png

@@ -3,16 +3,15 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <regex>
-#include <cstdint>
 #include <boost/program_options.hpp>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
-#include <numeric>
+#include <regex>
 #include <sstream>
 
 #include "command_line.hpp"
@@ -20,6 +19,7 @@
 #include "input_checks.hpp"
 #include "output_file.hpp"
 #include "results_table.hpp"
+#include "seed_statistics.hpp"
 
 namespace micarl {
 
@@ -28,35 +28,226 @@ namespace {
 const char* kHolds = "holds";
 const char* kFails = "does not hold";
 const char* kNotRun = "not run";
+const char* kInconclusive = "inconclusive";
 
-// The seeds of one configuration, and the mean curve of those stored; `missing` names the others.
-struct Curves {
+// ---------------------------------------------------------------------------------------------
+// The stored seeds of one configuration.
+
+struct SeedCurves {
   std::string config;
   std::vector<ResultsTable> seeds;
-  ResultsTable mean;
-  std::string missing;
-  size_t wanted = 0;  // seeds asked for
+  std::string missing;  // the paths of the seeds not stored, "" when all are
+  size_t wanted = 0;    // seeds asked for
   bool complete() const { return missing.empty(); }
+  int size() const { return static_cast<int>(seeds.size()); }
 };
 
 bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
 
-Curves load(const ClaimInputs& in, const std::string& config, const std::vector<int>& seeds) {
-  Curves c;
+SeedCurves load(const std::string& results_dir, const std::string& config, const std::vector<int>& seeds) {
+  SeedCurves c;
   c.config = config;
   c.wanted = seeds.size();
   std::string absent;
   for (int seed : seeds) {
-    const std::string path = in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
+    const std::string path = results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
     if (!file_exists(path)) {
       absent += (absent.empty() ? "" : ",") + std::to_string(seed);
       continue;
     }
     c.seeds.push_back(read_results(path));  // a malformed stored file is an error, not a verdict
   }
-  if (!absent.empty()) c.missing = in.results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
-  if (!c.seeds.empty()) c.mean = mean_over_runs(c.seeds);
+  if (!absent.empty()) c.missing = results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
   return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-seed quantities, and their mean over the seeds of a draw.
+
+// The standard deviation of a seed's curve over its last `rows` rows: how much it oscillates.
+double oscillation_of(const ResultsTable& seed, const std::string& column, size_t rows = 50) {
+  const auto v = seed.values(column);
+  const size_t from = v.size() - std::min(rows, v.size());
+  double mean = 0, var = 0;
+  for (size_t k = from; k < v.size(); ++k) mean += v[k];
+  mean /= static_cast<double>(v.size() - from);
+  for (size_t k = from; k < v.size(); ++k) var += (v[k] - mean) * (v[k] - mean);
+  return std::sqrt(var / static_cast<double>(v.size() - from));
+}
+
+using PerSeed = std::function<double(const ResultsTable&)>;
+PerSeed final_of(const std::string& column) {
+  return [column](const ResultsTable& s) { return final_value(s, column); };
+}
+PerSeed window_of(const std::string& column, long first, long last) {
+  return [=](const ResultsTable& s) { return window_mean(s, column, first, last); };
+}
+PerSeed oscillation(const std::string& column) {
+  return [column](const ResultsTable& s) { return oscillation_of(s, column); };
+}
+
+// The per-seed values of a configuration (every stored seed, in order).
+std::vector<double> per_seed(const SeedCurves& c, const PerSeed& f) {
+  std::vector<double> out;
+  for (const auto& s : c.seeds) out.push_back(f(s));
+  return out;
+}
+
+// Mean over the drawn seeds of a per-seed quantity.
+double mean_over(const SeedCurves& c, const std::vector<int>& draw, const PerSeed& f) {
+  double sum = 0;
+  for (int k : draw) sum += f(c.seeds[static_cast<size_t>(k)]);
+  return sum / static_cast<double>(draw.size());
+}
+
+// The mean curve of COLUMN over the drawn seeds, row by row.
+std::vector<double> mean_curve(const SeedCurves& c, const std::vector<int>& draw, const std::string& column) {
+  std::vector<double> curve;
+  for (int k : draw) {
+    const auto v = c.seeds[static_cast<size_t>(k)].values(column);
+    if (curve.empty()) curve.assign(v.size(), 0.0);
+    for (size_t r = 0; r < v.size() && r < curve.size(); ++r) curve[r] += v[r] / static_cast<double>(draw.size());
+  }
+  return curve;
+}
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+std::string fmt(const Interval& i) { return "[" + fmt(i.low) + ", " + fmt(i.high) + "]"; }
+
+// ---------------------------------------------------------------------------------------------
+// Criteria and verdicts.
+
+// The values that satisfy a criterion: an interval of the real line, each end open or closed.
+struct Criterion {
+  double low = -INFINITY, high = INFINITY;
+  bool low_open = false, high_open = false;
+  bool accepts(double x) const {
+    return (low_open ? x > low : x >= low) && (high_open ? x < high : x <= high);
+  }
+  // No value of [a, b] satisfies it.
+  bool rejects_all(const Interval& i) const {
+    return (low_open ? i.high <= low : i.high < low) || (high_open ? i.low >= high : i.low > high);
+  }
+  // Distance from x to the nearest end.
+  double margin(double x) const {
+    return std::min(std::isfinite(low) ? std::fabs(x - low) : INFINITY, std::isfinite(high) ? std::fabs(x - high) : INFINITY);
+  }
+};
+Criterion at_least(double t) { return {t, INFINITY, false, false}; }
+Criterion above(double t) { return {t, INFINITY, true, false}; }
+Criterion at_most(double t) { return {-INFINITY, t, false, false}; }
+Criterion below(double t) { return {-INFINITY, t, false, true}; }
+Criterion between(double a, double b) { return {a, b, false, false}; }
+
+// The three-way verdict of an estimate with its interval over `seeds` seeds. Inconclusive: the
+// interval's half-width shrinks about as 1/sqrt(seeds), so about seeds * (half-width / margin)^2
+// seeds would bring it clear of the criterion's nearest end.
+std::string verdict_of(const Criterion& c, double estimate, const Interval& i, int seeds) {
+  if (c.accepts(i.low) && c.accepts(i.high)) return kHolds;
+  if (c.rejects_all(i)) return kFails;
+  const double half = (i.high - i.low) / 2, margin = c.margin(estimate);
+  std::string v = std::string(kInconclusive) + " at " + std::to_string(seeds) + " seeds";
+  if (!std::isfinite(half)) return v + " (some resamples are unbounded: more seeds needed, how many is not estimated)";
+  const double needed = margin > 0 ? std::ceil(seeds * (half / margin) * (half / margin)) : INFINITY;
+  return v + (needed <= 1000 ? " (about " + fmt(std::max<double>(needed, seeds + 1)) + " seeds would likely decide it)"
+                             : " (the estimate sits on the criterion's edge: no practical number of seeds decides it)");
+}
+
+// One row of the report: the statistic is computed on a draw of the seeds of `reads` (one group
+// per configuration, in that order); the estimate uses every stored seed once.
+struct CheckRow {
+  std::string claim, what, criterion;
+  Criterion accepts;
+  std::vector<const SeedCurves*> reads;
+  std::function<double(const SeedDraw&)> statistic;
+  std::string label;                    // what the statistic is, in a word or two
+  std::function<std::string()> detail;  // more numbers, on every stored seed (may be empty)
+  std::string anchor;                   // the authors' own value, where there is one
+};
+
+ClaimCheck evaluate(const CheckRow& row) {
+  ClaimCheck c{row.claim, row.what, row.criterion, "", ""};
+  std::string missing;
+  int fewest = 1 << 30;
+  size_t wanted = 0;
+  std::vector<int> sizes;
+  for (const SeedCurves* curves : row.reads) {
+    if (!curves->complete()) missing += (missing.empty() ? "" : "; ") + curves->missing;
+    fewest = std::min(fewest, curves->size());
+    wanted = curves->wanted;
+    sizes.push_back(curves->size());
+  }
+  if (fewest < 2) {  // one seed has no spread to resample
+    c.measured = "missing: " + missing;
+    c.verdict = fewest == 0 ? kNotRun : std::string(kNotRun) + " (1 of " + std::to_string(wanted) + " seeds stored)";
+    return c;
+  }
+  const double estimate = row.statistic(all_seeds(sizes));
+  const Interval interval = bootstrap_interval(sizes, row.statistic);
+  c.measured = row.label + " " + fmt(estimate) + ", 95% interval " + fmt(interval);
+  if (row.detail) c.measured += "; " + row.detail();
+  if (!row.anchor.empty()) c.measured += "; " + row.anchor;
+  c.verdict = verdict_of(row.accepts, estimate, interval, fewest);
+  if (!missing.empty()) {
+    c.verdict += " (provisional: " + std::to_string(fewest) + " of " + std::to_string(wanted) + " seeds)";
+    c.measured += "; on the stored seeds only, missing: " + missing;
+  }
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The authors' own numbers (results/anchors, copied from the project's shared anchors).
+
+// Column `name` of a plain CSV with a header (any column names), or empty if the file or the
+// column is absent.
+std::vector<double> anchor_column(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return {};
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
+  const auto at = std::find(header.begin(), header.end(), name);
+  if (at == header.end()) return {};
+  const size_t column = static_cast<size_t>(at - header.begin());
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::string cell;
+    for (size_t k = 0; k <= column && std::getline(r, cell, ','); ++k) {}
+    values.push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  return values;
+}
+
+double last_rows_mean(const std::vector<double>& v, size_t rows = 10) {
+  double sum = 0;
+  const size_t from = v.size() - std::min(rows, v.size());
+  for (size_t k = from; k < v.size(); ++k) sum += v[k];
+  return v.size() ? sum / static_cast<double>(v.size() - from) : NAN;
+}
+
+// "the authors' code on this machine: final X [interval] over their N seeds; their repository's
+// figure: Y" for CartPole-v1 n = 10, eta = 0.1, or "" when no anchor is stored.
+std::string cartpole_anchor(const ClaimInputs& in, const std::string& column, const std::string& figure_column) {
+  std::vector<double> finals;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const auto v = anchor_column(in.anchors_dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv", column);
+    if (!v.empty()) finals.push_back(last_rows_mean(v));
+  }
+  std::string text;
+  if (finals.size() >= 2) {
+    const SeedSummary s = summarize_seeds(finals);
+    text = "the authors' code run on this machine: " + fmt(s.mean) + " " + fmt(s.mean_interval) + " over their " +
+           std::to_string(finals.size()) + " seeds";
+  }
+  const auto figure = anchor_column(in.anchors_dir + "/authors-repository-figures/CartPole-v1.csv", figure_column);
+  if (!figure.empty()) text += (text.empty() ? "" : "; ") + std::string("their repository's figure: ") + fmt(last_rows_mean(figure));
+  return text;
 }
 
 std::string micarl_config(const ClaimInputs& in, const std::string& env) {
@@ -69,260 +260,220 @@ std::string eta_of(const ClaimInputs& in, const std::string& env) {
   return best.substr(best.find('-') + 1);
 }
 
-// Mean of column NAME_mean over rows [first, last) of the seed-mean curve (negative: from the end).
-double window_mean(const Curves& c, const std::string& name, long first, long last) {
-  const auto v = c.mean.values(name + "_mean");
-  const long n = static_cast<long>(v.size());
-  if (first < 0) first += n;
-  if (last <= 0) last += n;
-  first = std::max(0L, first);
-  last = std::min(n, last);
-  double sum = 0;
-  long count = 0;
-  for (long k = first; k < last; ++k)
-    if (!std::isnan(v[k])) sum += v[k], ++count;
-  return count ? sum / count : NAN;
-}
-double final_value(const Curves& c, const std::string& name) { return window_mean(c, name, -10, 0); }
-double final_std(const Curves& c, const std::string& name) {
-  const auto v = c.mean.values(name + "_std");
-  double sum = 0;
-  for (size_t k = v.size() - std::min<size_t>(10, v.size()); k < v.size(); ++k) sum += v[k];
-  return sum / std::min<size_t>(10, v.size());
-}
-
-// Mean over seeds of the standard deviation of a seed's curve over its last `rows` rows.
-double late_oscillation(const Curves& c, const std::string& name, size_t rows) {
-  double total = 0;
-  for (const auto& seed : c.seeds) {
-    const auto v = seed.values(name);
-    const size_t from = v.size() - std::min(rows, v.size());
-    double mean = 0, var = 0;
-    for (size_t k = from; k < v.size(); ++k) mean += v[k];
-    mean /= (v.size() - from);
-    for (size_t k = from; k < v.size(); ++k) var += (v[k] - mean) * (v[k] - mean);
-    total += std::sqrt(var / (v.size() - from));
-  }
-  return total / c.seeds.size();
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
-ClaimCheck check(const std::string& claim, const std::string& what, const std::string& criterion) {
-  return ClaimCheck{claim, what, criterion, "", ""};
-}
-
-// A check that needs these curves, computed by `body` on the seeds that are stored. With none of
-// a curve's seeds stored the verdict is "not run"; with only some, the verdict is marked
-// provisional and says how many seeds it rests on.
-template <class Body>
-ClaimCheck with(const std::vector<const Curves*>& needed, ClaimCheck c, Body&& body) {
-  std::string missing;
-  size_t fewest = SIZE_MAX, wanted = 0;
-  for (const Curves* curves : needed) {
-    if (!curves->complete()) missing += (missing.empty() ? "" : "; ") + curves->missing;
-    fewest = std::min(fewest, curves->seeds.size());
-    wanted = curves->wanted;
-  }
-  if (fewest == 0) {
-    c.measured = "missing: " + missing;
-    c.verdict = kNotRun;
-    return c;
-  }
-  const bool ok = body(c.measured);
-  c.verdict = ok ? kHolds : kFails;
-  if (!missing.empty()) {
-    c.verdict += " (provisional: " + std::to_string(fewest) + " of " + std::to_string(wanted) + " seeds)";
-    c.measured += "; on the stored seeds only, missing: " + missing;
-  }
-  return c;
-}
+// The reward each algorithm is judged on: as the paper plots it (MicaRL's training reward, the
+// baselines' evaluation reward) or like for like (every algorithm's evaluation reward).
+struct Quantity {
+  std::string micarl_column, words;
+};
+const Quantity kPaperCurves{"reward", " (the paper's curves: MicaRL's training reward, the baselines' evaluation reward)"};
+const Quantity kLikeForLike{"eval_reward", " (like for like: the evaluation reward of both)"};
 
 }  // namespace
 
-std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& in) {
+std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
+  ClaimInputs in = given;
+  if (in.anchors_dir.empty()) in.anchors_dir = in.results_dir + "/anchors";
   std::vector<ClaimCheck> out;
-  auto curves = [&](const std::string& config) { return load(in, config, in.seeds); };
+  auto curves = [&](const std::string& config) { return load(in.results_dir, config, in.seeds); };
+  auto add = [&](std::string claim, std::string what, std::string criterion, Criterion accepts,
+                 std::vector<const SeedCurves*> reads, std::function<double(const SeedDraw&)> statistic, std::string label,
+                 std::function<std::string()> detail = nullptr, std::string anchor = "") {
+    out.push_back(evaluate({std::move(claim), std::move(what), std::move(criterion), accepts, std::move(reads),
+                            std::move(statistic), std::move(label), std::move(detail), std::move(anchor)}));
+  };
+  // Helpers for the statistics of the rows below: the mean over a draw's seeds.
+  auto mean_final = [](const SeedCurves& c, const std::string& column) {
+    return [&c, column](const std::vector<int>& d) { return mean_over(c, d, final_of(column)); };
+  };
 
   // C1 CartPole-v1.
   {
-    const Curves m = curves(micarl_config(in, "CartPole-v1")), dqn = curves("dqn-CartPole-v1"), a2c = curves("a2c-CartPole-v1");
-    out.push_back(with({&m}, check("C1", "CartPole: MicaRL reaches 500 after a brief phase and stays there",
-                                   "final reward (mean of the last 10 rows of the 5-seed mean) >= 475, and after the first row "
-                                   "whose 5-seed mean is >= 475 it never falls below 450"),
-                       [&](std::string& s) {
-                         const auto r = m.mean.values("reward_mean");
-                         const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
-                         const double after = first == r.end() ? NAN : *std::min_element(first, r.end());
-                         const double fin = final_value(m, "reward");
-                         s = "final " + fmt(fin) + "; first row >= 475: " +
-                             (first == r.end() ? std::string("never") : std::to_string(first - r.begin() + 1)) +
-                             "; lowest after it " + fmt(after);
-                         return fin >= 475 && first != r.end() && after >= 450;
-                       }));
-    out.push_back(with({&m}, check("C1", "CartPole: MicaRL's Bellman residual falls to about 1e-3",
-                                   "final loss <= 1e-2 (within a factor 10 of 1e-3)"),
-                       [&](std::string& s) {
-                         const double fin = final_value(m, "loss");
-                         s = "final loss " + fmt(fin);
-                         return fin <= 1e-2;
-                       }));
-    out.push_back(with({&m}, check("C1", "CartPole: the KL between successive MicaRL policies goes to zero",
-                                   "final KL <= 5% of the largest row's KL"),
-                       [&](std::string& s) {
-                         const auto kl = m.mean.values("kl_mean");
-                         const double top = *std::max_element(kl.begin(), kl.end()), fin = final_value(m, "kl");
-                         s = "final KL " + fmt(fin) + ", largest " + fmt(top);
-                         return fin <= 0.05 * top;
-                       }));
-    out.push_back(with({&m}, check("C1", "CartPole: MicaRL's normalised entropy stays high, about 0.65",
-                                   "final normalised entropy in [0.5, 0.8]"),
-                       [&](std::string& s) {
-                         const double fin = final_value(m, "entropy");
-                         s = "final entropy " + fmt(fin);
-                         return fin >= 0.5 && fin <= 0.8;
-                       }));
-    for (const Curves* b : {&dqn, &a2c}) {
-      const std::string name = b == &dqn ? "DQN" : "A2C";
-      out.push_back(with({b}, check("C1", "CartPole: " + name + " reaches 500 at times but oscillates",
-                                    "some seed's evaluation reward reaches >= 475, and most seeds that reach it later fall "
-                                    "below 400"),
-                         [&](std::string& s) {
-                           int reached = 0, fell = 0;
-                           for (const auto& seed : b->seeds) {
-                             const auto r = seed.values("eval_reward");
-                             const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
-                             if (first == r.end()) continue;
-                             ++reached;
-                             if (*std::min_element(first, r.end()) < 400) ++fell;
-                           }
-                           s = std::to_string(reached) + " of " + std::to_string(b->seeds.size()) + " seeds reach 475; " +
-                               std::to_string(fell) + " of those fall below 400 later";
-                           return reached > 0 && 2 * fell > reached;
-                         }));
+    const SeedCurves m = curves(micarl_config(in, "CartPole-v1")), dqn = curves("dqn-CartPole-v1"),
+                     a2c = curves("a2c-CartPole-v1");
+    for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
+      const std::string column = q.micarl_column, which = q.micarl_column == "reward" ? "training" : "evaluation";
+      const auto final_reward = mean_final(m, column);
+      add("C1", "CartPole: MicaRL reaches 500 after a brief phase (its " + which + " reward)",
+           "final reward (mean of the last 10 rows, mean over seeds) >= 475", at_least(475), {&m},
+           [=](const SeedDraw& d) { return final_reward(d[0]); }, "final reward");
+      add("C1", "CartPole: MicaRL then stays at 500 (its " + which + " reward)",
+           "the seed-mean curve never falls below 450 after its first row >= 475 (no such row: -inf)", at_least(450),
+           {&m},
+           [&m, column](const SeedDraw& d) {
+             const auto r = mean_curve(m, d[0], column);
+             const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
+             return first == r.end() ? -INFINITY : *std::min_element(first, r.end());
+           },
+           "lowest after the first row >= 475");
     }
+    add("C1", "CartPole: MicaRL's Bellman residual falls to about 1e-3", "final loss <= 1e-2 (within a factor 10 of 1e-3)",
+         at_most(1e-2), {&m}, [=](const SeedDraw& d) { return mean_final(m, "loss")(d[0]); }, "final loss", nullptr,
+         cartpole_anchor(in, "loss", "loss_MicaRL"));
+    add("C1", "CartPole: the KL between successive MicaRL policies goes to zero",
+         "final KL <= 5% of the largest row of the seed-mean KL curve", at_most(0.05), {&m},
+         [&m](const SeedDraw& d) {
+           const auto kl = mean_curve(m, d[0], "kl");
+           return mean_over(m, d[0], final_of("kl")) / *std::max_element(kl.begin(), kl.end());
+         },
+         "final KL / largest");
+    add("C1", "CartPole: MicaRL's normalised entropy stays high, about 0.65", "final normalised entropy in [0.5, 0.8]",
+         between(0.5, 0.8), {&m}, [=](const SeedDraw& d) { return mean_final(m, "entropy")(d[0]); }, "final entropy",
+         nullptr, cartpole_anchor(in, "entropy", "entropy_MicaRL"));
+    // "reach 500 at times but oscillate": the share of seeds whose evaluation reward reaches 475
+    // and later falls below 400; MicaRL's evaluation reward is put to the same test.
+    auto falls_back = [](const SeedCurves& c, const std::string& column) {
+      return [&c, column](const SeedDraw& d) {
+        return mean_over(c, d[0], [column](const ResultsTable& s) {
+          const auto r = s.values(column);
+          const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
+          return first != r.end() && *std::min_element(first, r.end()) < 400 ? 1.0 : 0.0;
+        });
+      };
+    };
+    for (const SeedCurves* b : {&dqn, &a2c}) {
+      const std::string name = b == &dqn ? "DQN" : "A2C";
+      add("C1", "CartPole: " + name + " reaches 500 at times but oscillates",
+           "share of seeds whose evaluation reward reaches >= 475 and later falls below 400 > 1/2", above(0.5), {b},
+           falls_back(*b, "eval_reward"), "share of seeds");
+    }
+    add("C1", "CartPole: MicaRL does not fall back like them (like for like: its evaluation reward)",
+         "share of seeds whose evaluation reward reaches >= 475 and later falls below 400 < 1/2", below(0.5), {&m},
+         falls_back(m, "eval_reward"), "share of seeds");
   }
 
-  // C2 Acrobot-v1 and Pendulum-v1.
+  // C2 Acrobot-v1 and Pendulum-v1, on the paper's curves and like for like.
   for (const std::string env : {"Acrobot-v1", "Pendulum-v1"}) {
-    const Curves m = curves(micarl_config(in, env)), dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
-    out.push_back(with({&m, &dqn}, check("C2", env + ": MicaRL about as good as DQN",
-                                         "MicaRL's final reward >= DQN's final evaluation reward - 10% of its magnitude"),
-                       [&](std::string& s) {
-                         const double a = final_value(m, "reward"), b = final_value(dqn, "eval_reward");
-                         s = "MicaRL " + fmt(a) + ", DQN " + fmt(b);
-                         return a >= b - 0.1 * std::fabs(b);
-                       }));
-    out.push_back(with({&m, &a2c}, check("C2", env + ": MicaRL clearly better than A2C",
-                                         "MicaRL's final reward exceeds A2C's by more than the sum of their final seed stds"),
-                       [&](std::string& s) {
-                         const double a = final_value(m, "reward"), b = final_value(a2c, "eval_reward");
-                         const double gap = final_std(m, "reward") + final_std(a2c, "eval_reward");
-                         s = "MicaRL " + fmt(a) + ", A2C " + fmt(b) + ", stds summed " + fmt(gap);
-                         return a - b > gap;
-                       }));
-    out.push_back(with({&m, &dqn}, check("C2", env + ": MicaRL oscillates less than DQN",
-                                         "mean over seeds of a seed curve's std over its last 50 rows: MicaRL < DQN"),
-                       [&](std::string& s) {
-                         const double a = late_oscillation(m, "reward", 50), b = late_oscillation(dqn, "eval_reward", 50);
-                         s = "MicaRL " + fmt(a) + ", DQN " + fmt(b);
-                         return a < b;
-                       }));
-    out.push_back(with({&m}, check("C2", env + ": a Bellman error persists as the network grows",
-                                   "MicaRL's final loss >= 25% of its mean loss over rows 11-20"),
-                       [&](std::string& s) {
-                         const double fin = final_value(m, "loss"), early = window_mean(m, "loss", 10, 20);
-                         s = "final " + fmt(fin) + ", rows 11-20 " + fmt(early);
-                         return fin >= 0.25 * early;
-                       }));
+    const SeedCurves m = curves(micarl_config(in, env)), dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
+    for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
+      const std::string column = q.micarl_column;
+      add("C2", env + ": MicaRL about as good as DQN" + q.words,
+           "(MicaRL's final reward - DQN's) / |DQN's| >= -10%", at_least(-0.1), {&m, &dqn},
+           [&m, &dqn, column](const SeedDraw& d) {
+             const double a = mean_over(m, d[0], final_of(column)), b = mean_over(dqn, d[1], final_of("eval_reward"));
+             return (a - b) / std::fabs(b);
+           },
+           "relative difference",
+           [&m, &dqn, column] {
+             return "MicaRL " + fmt(mean_of(per_seed(m, final_of(column)))) + ", DQN " +
+                    fmt(mean_of(per_seed(dqn, final_of("eval_reward"))));
+           });
+      add("C2", env + ": MicaRL clearly better than A2C" + q.words,
+           "MicaRL's final reward - A2C's > 0, with the whole interval", above(0), {&m, &a2c},
+           [&m, &a2c, column](const SeedDraw& d) {
+             return mean_over(m, d[0], final_of(column)) - mean_over(a2c, d[1], final_of("eval_reward"));
+           },
+           "difference",
+           [&m, &a2c, column] {
+             const Comparison c = compare_seeds(per_seed(m, final_of(column)), per_seed(a2c, final_of("eval_reward")));
+             return "P(MicaRL > A2C) " + fmt(c.improvement) + " " + fmt(c.improvement_interval);
+           });
+      add("C2", env + ": MicaRL oscillates less than DQN" + q.words,
+           "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - DQN's < 0", below(0), {&m, &dqn},
+           [&m, &dqn, column](const SeedDraw& d) {
+             return mean_over(m, d[0], oscillation(column)) - mean_over(dqn, d[1], oscillation("eval_reward"));
+           },
+           "difference",
+           [&m, &dqn, column] {
+             return "MicaRL " + fmt(mean_of(per_seed(m, oscillation(column)))) + ", DQN " +
+                    fmt(mean_of(per_seed(dqn, oscillation("eval_reward"))));
+           });
+    }
+    add("C2", env + ": a Bellman error persists as the network grows",
+         "MicaRL's final loss / its mean loss over rows 11-20 >= 0.25", at_least(0.25), {&m},
+         [&m](const SeedDraw& d) { return mean_over(m, d[0], final_of("loss")) / mean_over(m, d[0], window_of("loss", 10, 20)); },
+         "ratio");
   }
 
-  // C3 MountainCar-v0.
+  // C3 MountainCar-v0, for both sampling schemes of MicaRL (16 copies; the authors' one).
   {
     const std::string env = "MountainCar-v0";
-    const Curves m = curves(micarl_config(in, env)), dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
-    out.push_back(with({&m}, check("C3", "MountainCar: MicaRL learns nothing, with entropy near 1",
-                                   "final reward <= -199 and final normalised entropy >= 0.95"),
-                       [&](std::string& s) {
-                         const double r = final_value(m, "reward"), h = final_value(m, "entropy");
-                         s = "final reward " + fmt(r) + ", entropy " + fmt(h);
-                         return r <= -199 && h >= 0.95;
-                       }));
-    out.push_back(with({&a2c}, check("C3", "MountainCar: A2C learns nothing", "final evaluation reward <= -199"),
-                       [&](std::string& s) {
-                         const double r = final_value(a2c, "eval_reward");
-                         s = "final " + fmt(r);
-                         return r <= -199;
-                       }));
-    out.push_back(with({&dqn}, check("C3", "MountainCar: DQN does learn", "final evaluation reward > -190"),
-                       [&](std::string& s) {
-                         const double r = final_value(dqn, "eval_reward");
-                         s = "final " + fmt(r);
-                         return r > -190;
-                       }));
+    const SeedCurves m = curves(micarl_config(in, env)), m1 = curves(micarl_config(in, env) + "-envs1"),
+                     dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
+    for (const SeedCurves* c : {&m, &m1}) {
+      const std::string sampling = c == &m ? "" : " (--envs 1, the authors' sampling)";
+      add("C3", "MountainCar: MicaRL learns nothing" + sampling, "final reward <= -199", at_most(-199), {c},
+           [=](const SeedDraw& d) { return mean_final(*c, "reward")(d[0]); }, "final reward");
+      add("C3", "MountainCar: MicaRL's entropy stays near 1" + sampling, "final normalised entropy >= 0.95",
+           at_least(0.95), {c}, [=](const SeedDraw& d) { return mean_final(*c, "entropy")(d[0]); }, "final entropy");
+    }
+    add("C3", "MountainCar: A2C learns nothing", "final evaluation reward <= -199", at_most(-199), {&a2c},
+         [=](const SeedDraw& d) { return mean_final(a2c, "eval_reward")(d[0]); }, "final reward");
+    add("C3", "MountainCar: DQN does learn", "final evaluation reward > -190", above(-190), {&dqn},
+         [=](const SeedDraw& d) { return mean_final(dqn, "eval_reward")(d[0]); }, "final reward");
   }
 
   // C4 n in {10, 20, 50} at each environment's best eta.
   for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"}) {
     const std::string eta = eta_of(in, env);
-    const Curves n10 = curves("micarl-" + env + "-n10-" + eta), n20 = curves("micarl-" + env + "-n20-" + eta),
-                 n50 = curves("micarl-" + env + "-n50-" + eta);
-    if (env != "MountainCar-v0")
-      out.push_back(with({&n10, &n20, &n50}, check("C4", env + ": larger n learns faster at first",
-                                                   "mean reward over the first 10 rows increases with n (10 < 20 < 50)"),
-                         [&](std::string& s) {
-                           const double a = window_mean(n10, "reward", 0, 10), b = window_mean(n20, "reward", 0, 10),
-                                        c = window_mean(n50, "reward", 0, 10);
-                           s = "n10 " + fmt(a) + ", n20 " + fmt(b) + ", n50 " + fmt(c);
-                           return a < b && b < c;
-                         }));
-    out.push_back(with({&n10, &n20, &n50}, check("C4", env + ": final rewards about the same for n = 10, 20, 50",
-                                                 "spread of the three final rewards <= 10% of their mean magnitude"),
-                       [&](std::string& s) {
-                         const double a = final_value(n10, "reward"), b = final_value(n20, "reward"), c = final_value(n50, "reward");
-                         const double spread = std::max({a, b, c}) - std::min({a, b, c});
-                         const double scale = (std::fabs(a) + std::fabs(b) + std::fabs(c)) / 3;
-                         s = "n10 " + fmt(a) + ", n20 " + fmt(b) + ", n50 " + fmt(c) + "; spread " + fmt(spread);
-                         return spread <= 0.1 * scale;
-                       }));
-    out.push_back(with({&n50}, check("C4", env + ": the Bellman residual may grow with time for larger n (n = 50)",
-                                     "n = 50: final loss > 1.5 x its mean loss over rows 11-20"),
-                       [&](std::string& s) {
-                         const double fin = final_value(n50, "loss"), early = window_mean(n50, "loss", 10, 20);
-                         s = "final " + fmt(fin) + ", rows 11-20 " + fmt(early);
-                         return fin > 1.5 * early;
-                       }));
+    const SeedCurves n10 = curves("micarl-" + env + "-n10-" + eta), n20 = curves("micarl-" + env + "-n20-" + eta),
+                     n50 = curves("micarl-" + env + "-n50-" + eta);
+    const std::vector<const SeedCurves*> all = {&n10, &n20, &n50};
+    auto by_n = [&all](const PerSeed& f) {
+      return [&all, f](const SeedDraw& d) {
+        return std::vector<double>{mean_over(*all[0], d[0], f), mean_over(*all[1], d[1], f), mean_over(*all[2], d[2], f)};
+      };
+    };
+    auto describe = [&all](const PerSeed& f) {
+      return [&all, f] {
+        return "n10 " + fmt(mean_of(per_seed(*all[0], f))) + ", n20 " + fmt(mean_of(per_seed(*all[1], f))) + ", n50 " +
+               fmt(mean_of(per_seed(*all[2], f)));
+      };
+    };
+    if (env != "MountainCar-v0") {
+      const auto early = by_n(window_of("reward", 0, 10));
+      add("C4", env + ": larger n learns faster at first",
+           "mean reward over the first 10 rows increases with n: min(n20 - n10, n50 - n20) > 0", above(0), all,
+           [=](const SeedDraw& d) {
+             const auto v = early(d);
+             return std::min(v[1] - v[0], v[2] - v[1]);
+           },
+           "smaller step", describe(window_of("reward", 0, 10)));
+    }
+    const auto finals = by_n(final_of("reward"));
+    add("C4", env + ": final rewards about the same for n = 10, 20, 50",
+         "spread of the three final rewards / their mean magnitude <= 10%", at_most(0.1), all,
+         [=](const SeedDraw& d) {
+           const auto v = finals(d);
+           const double spread = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+           return spread / ((std::fabs(v[0]) + std::fabs(v[1]) + std::fabs(v[2])) / 3);
+         },
+         "relative spread", describe(final_of("reward")));
+    add("C4", env + ": the Bellman residual may grow with time for larger n (n = 50)",
+         "n = 50: final loss / its mean loss over rows 11-20 > 1.5", above(1.5), {&n50},
+         [&n50](const SeedDraw& d) {
+           return mean_over(n50, d[0], final_of("loss")) / mean_over(n50, d[0], window_of("loss", 10, 20));
+         },
+         "ratio");
   }
 
-  // C5 needs the grid of Sec. 5 (`make sweep`, seed 1 of each setting).
+  // C5 needs the grid of Sec. 5 (`make sweep`, seed 1 of each setting). With one seed per
+  // setting there is nothing to resample over seeds: the E check resamples the grid's settings
+  // instead, and the eta-against-n check gives its estimate alone.
   {
-    ClaimCheck eta_vs_n = check("C5", "MicaRL is more sensitive to eta than to n",
-                                "per environment, over the sweep at E = 64: mean over n of the final-reward range across "
-                                "eta exceeds the mean over eta of the range across n, in at least 3 of 4 environments");
-    ClaimCheck epochs = check("C5", "E = 64 and E = 128 give similar results",
-                              "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%");
+    ClaimCheck eta_vs_n{"C5", "MicaRL is more sensitive to eta than to n",
+                        "per environment, over the sweep at E = 64: mean over n of the final-reward range across eta "
+                        "exceeds the mean over eta of the range across n, in at least 3 of 4 environments",
+                        "", ""};
+    ClaimCheck epochs{"C5", "E = 64 and E = 128 give similar results",
+                      "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%", "", ""};
     const std::vector<int> ns = {10, 20, 50};
     const std::vector<std::string> etas = {"0.01", "0.1", "0.5", "1", "5"};
     const std::vector<std::string> envs = {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"};
-    auto sweep = [&](const std::string& env, int n, const std::string& eta, int epochs_count) {
-      return load(in, "sweep/micarl-" + env + "-n" + std::to_string(n) + "-eta" + eta + "-E" + std::to_string(epochs_count), {1});
-    };
     std::string missing;
     std::map<std::string, double> final_reward;
+    auto key = [](const std::string& env, int n, const std::string& eta, int e) {
+      return env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e);
+    };
     for (const auto& env : envs)
       for (int n : ns)
         for (const auto& eta : etas)
           for (int e : {64, 128}) {
-            const Curves c = sweep(env, n, eta, e);
+            const SeedCurves c = load(in.results_dir, "sweep/micarl-" + env + "-n" + std::to_string(n) + "-eta" + eta + "-E" + std::to_string(e), {1});
             if (!c.complete()) {
               missing = c.missing;
               continue;
             }
-            final_reward[env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e)] = final_value(c, "reward");
+            final_reward[key(env, n, eta, e)] = final_value(c.seeds[0], "reward");
           }
     if (!missing.empty()) {
       for (ClaimCheck* c : {&eta_vs_n, &epochs}) {
@@ -330,35 +481,38 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& in) {
         c->verdict = kNotRun;
       }
     } else {
-      auto f = [&](const std::string& env, int n, const std::string& eta, int e) {
-        return final_reward.at(env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e));
-      };
+      auto f = [&](const std::string& env, int n, const std::string& eta, int e) { return final_reward.at(key(env, n, eta, e)); };
       int eta_wins = 0;
       for (const auto& env : envs) {
         double by_eta = 0, by_n = 0;
         for (int n : ns) {
           double lo = INFINITY, hi = -INFINITY;
           for (const auto& eta : etas) lo = std::min(lo, f(env, n, eta, 64)), hi = std::max(hi, f(env, n, eta, 64));
-          by_eta += (hi - lo) / ns.size();
+          by_eta += (hi - lo) / static_cast<double>(ns.size());
         }
         for (const auto& eta : etas) {
           double lo = INFINITY, hi = -INFINITY;
           for (int n : ns) lo = std::min(lo, f(env, n, eta, 64)), hi = std::max(hi, f(env, n, eta, 64));
-          by_n += (hi - lo) / etas.size();
+          by_n += (hi - lo) / static_cast<double>(etas.size());
         }
         eta_vs_n.measured += env + ": eta " + fmt(by_eta) + " vs n " + fmt(by_n) + "; ";
         eta_wins += by_eta > by_n;
       }
-      eta_vs_n.verdict = eta_wins >= 3 ? kHolds : kFails;
-      std::vector<double> rel;
+      eta_vs_n.measured += std::to_string(eta_wins) + " of 4 environments; no interval (one seed per setting)";
+      eta_vs_n.verdict = std::string(eta_wins >= 3 ? kHolds : kFails) + " (estimate only: one seed per setting)";
+      std::vector<double> relative;
       for (const auto& env : envs)
         for (int n : ns)
           for (const auto& eta : etas)
-            rel.push_back(std::fabs(f(env, n, eta, 128) - f(env, n, eta, 64)) / std::max(1e-9, std::fabs(f(env, n, eta, 64))));
-      std::sort(rel.begin(), rel.end());
-      const double median = rel[rel.size() / 2];
-      epochs.measured = "median relative difference " + fmt(median);
-      epochs.verdict = median <= 0.1 ? kHolds : kFails;
+            relative.push_back(std::fabs(f(env, n, eta, 128) - f(env, n, eta, 64)) / std::max(1e-9, std::fabs(f(env, n, eta, 64))));
+      const int cells = static_cast<int>(relative.size());
+      const auto median_of_draw = [&](const SeedDraw& d) { return median_of(pick(relative, d[0])); };
+      const double estimate = median_of(relative);
+      const Interval interval = bootstrap_interval({cells}, median_of_draw);
+      epochs.measured = "median relative difference " + fmt(estimate) + ", 95% interval over the " + std::to_string(cells) +
+                        " settings " + fmt(interval);
+      epochs.verdict = verdict_of(at_most(0.1), estimate, interval, cells);
+      if (epochs.verdict.rfind(kInconclusive, 0) == 0) epochs.verdict = "inconclusive over the grid's settings";
     }
     out.push_back(eta_vs_n);
     out.push_back(epochs);
@@ -366,32 +520,103 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& in) {
   return out;
 }
 
-std::string claims_markdown(const std::vector<ClaimCheck>& checks) {
+namespace {
+
+// "envs1" -> the choice in words.
+std::string choice_words(const std::string& suffix) {
+  if (suffix == "envs1") return "`--envs 1` (the authors' one environment) against 16 copies";
+  if (suffix == "scale-s") return "`--scale-states s` (new units scaled over the transitions' states s, as the authors) against all stored states";
+  if (suffix == "E65") return "E = 65 (the authors' code) against E = 64 (the paper)";
+  if (suffix == "bf16") return "`--precision bf16` against fp32";
+  return suffix;
+}
+
+}  // namespace
+
+std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
+  std::vector<AblationCheck> out;
+  for (const auto& a : in.ablations) {
+    const auto colon = a.find(':');
+    AblationCheck c;
+    c.baseline = a.substr(0, colon);
+    const std::string suffix = colon == std::string::npos ? "" : a.substr(colon + 1);
+    c.variant = c.baseline + "-" + suffix;
+    c.choice = choice_words(suffix);
+    const SeedCurves base = load(in.results_dir, c.baseline, in.seeds), variant = load(in.results_dir, c.variant, in.seeds);
+    if (base.size() < 2 || variant.size() < 2) {
+      c.verdict = kNotRun;
+      c.metrics.assign(3, "missing: " + (base.complete() ? variant.missing : base.missing));
+      out.push_back(c);
+      continue;
+    }
+    bool differs = false;
+    for (const std::string column : {"reward", "loss", "entropy"}) {
+      const Comparison cmp = compare_seeds(per_seed(variant, final_of(column)), per_seed(base, final_of(column)));
+      const bool shown = cmp.difference_interval.low > 0 || cmp.difference_interval.high < 0;
+      differs |= shown;
+      c.metrics.push_back(fmt(mean_of(per_seed(variant, final_of(column)))) + " vs " +
+                          fmt(mean_of(per_seed(base, final_of(column)))) + ": difference " + fmt(cmp.difference) + " " +
+                          fmt(cmp.difference_interval) + ", P(variant > default) " + fmt(cmp.improvement) +
+                          (shown ? " (**differs**)" : ""));
+    }
+    const int fewest = std::min(base.size(), variant.size());
+    c.verdict = differs ? "makes a difference" : "makes no difference at " + std::to_string(fewest) + " seeds";
+    if (!base.complete() || !variant.complete())
+      c.verdict += " (provisional: " + std::to_string(fewest) + " of " + std::to_string(in.seeds.size()) + " seeds)";
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations) {
   std::ostringstream md;
-  int holds = 0, fails = 0, not_run = 0;
-  int provisional = 0;
+  int holds = 0, fails = 0, inconclusive = 0, not_run = 0, provisional = 0;
   for (const auto& c : checks) {
-    if (c.verdict.find("provisional") != std::string::npos)
-      ++provisional;
+    if (c.verdict.find("provisional") != std::string::npos) ++provisional;
+    if (c.verdict.rfind(kHolds, 0) == 0)
+      ++holds;
+    else if (c.verdict.rfind(kFails, 0) == 0)
+      ++fails;
+    else if (c.verdict.rfind(kInconclusive, 0) == 0)
+      ++inconclusive;
     else
-      (c.verdict == kHolds ? holds : c.verdict == kFails ? fails : not_run)++;
+      ++not_run;
   }
   md << "# Verdicts on the paper's claims\n\n"
      << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (five seeds each; the "
-        "sweep, seed 1). \"final\" is the mean of the last 10 rows (the last 100 000 steps) of the five-seed mean "
-        "curve; MicaRL is judged on its training reward and the baselines on their evaluation reward, as the paper "
-        "plots them. The criteria are ours: the paper states its claims in words.\n\n"
-     << holds << " checks hold, " << fails << " do not hold, " << provisional
-     << " have a provisional verdict (some seeds still missing), " << not_run << " not run.\n\n"
-     << "| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
+        "sweep, seed 1). \"final\" is a seed's mean over its last 10 rows (the last 100 000 steps); estimates are "
+        "means over seeds. Each estimate comes with a 95% percentile bootstrap interval over seeds ("
+     << kBootstrapResamples
+     << " resamples of the seeds with replacement, within each configuration). A check **holds** when the whole "
+        "interval satisfies its criterion, **does not hold** when none of it does, and is **inconclusive** "
+        "otherwise: five seeds cannot tell, and the verdict says about how many would. The paper plots MicaRL's "
+        "training reward against the baselines' evaluation reward; the checks that compare them are made both on "
+        "those curves and like for like, on the evaluation reward of both. The criteria are ours: the paper states "
+        "its claims in words.\n\n"
+     << holds << " checks hold, " << fails << " do not hold, " << inconclusive << " are inconclusive, " << not_run
+     << " not run";
+  if (provisional) md << "; " << provisional << " of these verdicts are provisional (some seeds still missing)";
+  md << ".\n\n| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
   for (const auto& c : checks)
     md << "| " << c.claim << " | " << c.what << " | " << c.criterion << " | " << c.measured << " | **" << c.verdict << "** |\n";
+  if (!ablations.empty()) {
+    md << "\n## The package's own choices against the authors'\n\n"
+       << "Each row compares a configuration of the paper run with one of the package's defaults against the same "
+          "configuration with the authors' choice, on the seeds' final reward, loss and entropy: the variant's "
+          "mean against the default's, the difference of means with its 95% bootstrap interval, and the "
+          "probability that a seed of the variant beats a seed of the default. A difference is shown when its "
+          "interval excludes 0; a choice **makes a difference** when one of the three does.\n\n"
+       << "| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n";
+    for (const auto& a : ablations)
+      md << "| " << a.choice << " | " << a.baseline << " | " << a.metrics[0] << " | " << a.metrics[1] << " | "
+         << a.metrics[2] << " | **" << a.verdict << "** |\n";
+  }
   return md.str();
 }
 
 namespace {
 
-// --results is a directory and every --best names a configuration with a stored run: otherwise
+// --results is a directory and some --best names a configuration with a stored run: otherwise
 // the report would be all "not run" and replace a real one.
 void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
   struct stat dir;
@@ -399,6 +624,8 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
     throw std::invalid_argument("--results " + in.results_dir + ": " + std::strerror(errno));
   if (!S_ISDIR(dir.st_mode)) throw std::invalid_argument("--results " + in.results_dir + " is not a directory");
   const std::regex setting("n[0-9]+-eta[0-9]+(\\.[0-9]+)?");
+  bool any_stored = false;
+  std::string configs;
   for (const auto& b : best) {
     const auto eq = b.find('=');
     const std::string env = b.substr(0, eq), value = eq == std::string::npos ? "" : b.substr(eq + 1);
@@ -409,11 +636,14 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
       throw std::invalid_argument("--best: unknown environment '" + printable(env) + "'");
     in.best[env] = value;
     const std::string config = "micarl-" + env + "-" + value;
-    bool stored = false;
-    for (int seed : in.seeds) stored |= file_exists(in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
-    if (!stored)
-      throw std::invalid_argument("--best " + b + ": no stored run of " + config + " under " + in.results_dir + "/runs/");
+    for (int seed : in.seeds) any_stored |= file_exists(in.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
+    configs += (configs.empty() ? "" : ", ") + config;
   }
+  if (!any_stored)  // (some may be missing: their checks say "not run")
+    throw std::invalid_argument("--best: no stored run of " + configs + " under " + in.results_dir + "/runs/");
+  const std::regex ablation("[A-Za-z0-9.-]+:[A-Za-z0-9.-]+");
+  for (const auto& a : in.ablations)
+    if (!std::regex_match(a, ablation)) throw std::invalid_argument("--ablation takes CONFIG:SUFFIX (got '" + printable(a) + "')");
 }
 
 }  // namespace
@@ -426,18 +656,16 @@ int claims_command(int argc, char** argv) {
   po::options_description options("micarl claims: a verdict on each claim of the paper from the stored runs");
   options.add_options()("help,h", "this list")("results", po::value(&in.results_dir)->default_value("results"),
                                                 "folder holding runs/CONFIG/seedK.csv")(
+      "anchors", po::value(&in.anchors_dir), "the authors' own numbers (default: RESULTS/anchors)")(
       "best", po::value(&best)->multitoken()->required(), "ENV=nN-etaX, the paper's best MicaRL setting per environment")(
+      "ablation", po::value(&in.ablations)->multitoken(), "CONFIG:SUFFIX, a choice compared: CONFIG against CONFIG-SUFFIX")(
       "out", po::value(&out)->default_value(""), "Markdown file (default: standard output)");
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm)) return 0;
   check_inputs(in, best);
   if (!out.empty()) check_output_path("--out", out, {});
-  const std::string md = claims_markdown(evaluate_claims(in));
-  if (out.empty()) {
-    std::cout << md;
-    return 0;
-  }
-  write_file_atomically(out, md);  // checked to the last byte: a full disk leaves the old report
+  const std::string md = claims_markdown(evaluate_claims(in), evaluate_ablations(in));
+  if (!out.empty()) write_file_atomically(out, md);  // checked to the last byte: a full disk leaves the old report
   std::cout << md;
   return 0;
 }

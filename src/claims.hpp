@@ -1,6 +1,11 @@
 // `micarl claims`: a verdict on each of the paper's claims (FACTS §6), computed from the stored
-// runs. Each claim is split into checks with a stated, measurable criterion; a check whose
-// runs are not all stored says so instead of guessing.
+// runs, and on each of the package's own choices (the ablations).
+//
+// Each claim is split into checks, a row each: the statement, a measurable criterion, the
+// estimate on the stored seeds with its 95% bootstrap interval over seeds (src/seed_statistics),
+// and a three-way verdict: "holds" when the whole interval satisfies the criterion, "does not
+// hold" when none of it does, "inconclusive at 5 seeds" otherwise (with about how many seeds
+// would decide it). A check whose runs are not all stored says so instead of guessing.
 #pragma once
 #include <map>
 #include <string>
@@ -12,20 +17,33 @@ struct ClaimCheck {
   std::string claim;      // "C1"
   std::string what;       // the paper's statement, in our words
   std::string criterion;  // the measurable test we apply
-  std::string measured;   // the numbers
-  std::string verdict;    // "holds", "does not hold", "not run"
+  std::string measured;   // the estimate, its interval and the numbers behind it
+  std::string verdict;    // "holds", "does not hold", "inconclusive at 5 seeds ...", "not run"
+};
+
+// One of the package's choices against the authors' (issue 9): the default configuration and
+// the variant that makes the authors' choice, compared on final reward, loss and entropy.
+struct AblationCheck {
+  std::string choice;    // what the variant changes, in words
+  std::string baseline;  // configuration with the package's default
+  std::string variant;   // the same with the authors' choice
+  std::vector<std::string> metrics;  // one cell per metric: difference, interval, P(variant > default)
+  std::string verdict;   // "makes a difference", "makes no difference at 5 seeds", "not run"
 };
 
 struct ClaimInputs {
   std::string results_dir = "results";          // holds runs/CONFIG/seedK.csv
+  std::string anchors_dir;                      // the authors' own numbers (default RESULTS/anchors)
   std::map<std::string, std::string> best;      // env id -> "nN-etaX", the paper's best MicaRL setting
   std::vector<int> seeds = {1, 2, 3, 4, 5};
+  std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
 };
 
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
-std::string claims_markdown(const std::vector<ClaimCheck>& checks);
+std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
+std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
 
-// argv[0] is "claims": --results DIR --best ENV=nN-etaX ... --out FILE.md
+// argv[0] is "claims": --results DIR --best ENV=nN-etaX ... [--ablation CONFIG:SUFFIX ...] --out FILE.md
 int claims_command(int argc, char** argv);
 
 }  // namespace micarl

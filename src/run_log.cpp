@@ -101,10 +101,16 @@ void RunLog::add(const RunRow& row) {
 void RunLog::finish() {
   if (!file_) return;
   // RESULT.provenance first: a results file under its final name always has its provenance.
-  OutputFile provenance(provenance_path(path_));
+  const std::string provenance_file = provenance_path(path_);
+  OutputFile provenance(provenance_file);
   provenance.write(provenance_text(elapsed_seconds(), resumed_));
   provenance.commit();
-  file_->commit();
+  try {
+    file_->commit();
+  } catch (const OutputError&) {
+    std::remove(provenance_file.c_str());  // it would describe a result that was not stored
+    throw;
+  }
   file_.reset();
 }
 

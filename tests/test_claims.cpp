@@ -95,8 +95,91 @@ TEST_CASE("a check on some of the seeds only is marked provisional, with how man
   const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
   CHECK(c.verdict == "holds (provisional: 2 of 5 seeds)");
   CHECK(c.measured.find("seed{3,4,5}.csv") != std::string::npos);
-  // C3 and the n = 50 residual check of C4 both rest on this configuration.
-  CHECK(claims_markdown(checks).find("2 have a provisional verdict") != std::string::npos);
+  // C3's two checks and the n = 50 residual check of C4 rest on this configuration.
+  CHECK(claims_markdown(checks).find("3 of these verdicts are provisional") != std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST_CASE("a check whose interval straddles its criterion is inconclusive, and says how many seeds would decide it") {
+  const std::string root = "build/test_claims_d";
+  fs::remove_all(root);
+  // Four seeds flat at -200 and one that learns a little: the mean (-190) is above -199, but a
+  // resample without the fifth seed is at -200.
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int row, int seed) { return seed == 5 && row > 50 ? -150.0 : -200.0; },
+             1e-4, 0.99);
+  auto checks = evaluate_claims(inputs(root));
+  const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
+  CHECK(c.verdict.rfind("inconclusive at 5 seeds (about ", 0) == 0);
+  CHECK(c.measured.find("final reward -190, 95% interval [-200, ") != std::string::npos);
+  // Every seed at -150: the whole interval is above -199.
+  fs::remove_all(root);
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -150.0; }, 1e-4, 0.99);
+  checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "MountainCar: MicaRL learns nothing").verdict == "does not hold");
+  CHECK(find(checks, "MountainCar: MicaRL learns nothing (--envs 1").verdict == "not run");
+  fs::remove_all(root);
+}
+
+TEST_CASE("C2 is judged on the paper's curves and like for like") {
+  const std::string root = "build/test_claims_e";
+  fs::remove_all(root);
+  // MicaRL's training reward matches DQN's evaluation reward, but its own evaluation reward is
+  // far lower: the paper's comparison holds, the like-for-like one does not.
+  for (const std::string config : {"micarl-Acrobot-v1-n50-eta1", "dqn-Acrobot-v1"}) {
+    fs::create_directories(root + "/runs/" + config);
+    for (int seed = 1; seed <= 5; ++seed) {
+      std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
+      f << RunLog::header() << "\n";
+      for (int row = 1; row <= 100; ++row)
+        f << row << "," << row * 10000 << "," << -80 - seed << "," << (config[0] == 'm' ? -150 : -80 - seed)
+          << ",1,0.5,0.01,10,1.0\n";
+    }
+  }
+  const auto checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (the paper's curves").verdict == "holds");
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like").verdict == "does not hold");
+  fs::remove_all(root);
+}
+
+TEST_CASE("an ablation makes a difference only when an interval of the difference excludes 0") {
+  const std::string root = "build/test_claims_f";
+  fs::remove_all(root);
+  const auto noisy = [](double level) { return [=](int row, int seed) { return level + 3.0 * seed + (row % 2); }; };
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", noisy(400));
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1-same", noisy(400));   // the same seeds again
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1-better", noisy(450));  // 50 higher on every seed
+  ClaimInputs in = inputs(root);
+  in.ablations = {"micarl-CartPole-v1-n10-eta0.1:same", "micarl-CartPole-v1-n10-eta0.1:better",
+                  "micarl-CartPole-v1-n10-eta0.1:missing"};
+  const auto a = evaluate_ablations(in);
+  REQUIRE(a.size() == 3);
+  CHECK(a[0].verdict == "makes no difference at 5 seeds");
+  CHECK(a[0].metrics[0].find("difference 0 [") != std::string::npos);  // each side resampled on its own
+  CHECK(a[1].verdict == "makes a difference");
+  CHECK(a[1].metrics[0].find("difference 50 [") != std::string::npos);
+  CHECK(a[1].metrics[0].find("P(variant > default) 1 (**differs**)") != std::string::npos);
+  CHECK(a[2].verdict == "not run");
+  CHECK(a[2].metrics[0].find("micarl-CartPole-v1-n10-eta0.1-missing/seed{1,2,3,4,5}.csv") != std::string::npos);
+  const std::string md = claims_markdown(evaluate_claims(in), a);
+  CHECK(md.find("P(variant > default) 1 (**differs**) | 0.001 vs 0.001") != std::string::npos);
+  CHECK(md.find("| **makes a difference** |") != std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST_CASE("the residual and entropy checks show the authors' own values when the anchors are stored") {
+  const std::string root = "build/test_claims_g";
+  fs::remove_all(root);
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; });
+  fs::create_directories(root + "/anchors/authors-code");
+  for (int seed = 1; seed <= 2; ++seed) {
+    std::ofstream f(root + "/anchors/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv");
+    f << "iteration,steps,reward,loss,kl,entropy,seconds\n";
+    for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << ",500," << 0.01 * seed << ",0,0.6,1\n";
+  }
+  const auto checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "Bellman residual falls").measured.find("the authors' code run on this machine: 0.015 [0.01, 0.02] over their 2 seeds") !=
+        std::string::npos);
+  CHECK(find(checks, "entropy stays high").measured.find("the authors' code run on this machine: 0.6 [0.6, 0.6]") != std::string::npos);
   fs::remove_all(root);
 }
 
@@ -125,5 +208,29 @@ TEST_CASE("claims exits 2 and keeps the report when --results is wrong or --best
     CHECK(micarl::testing::read_text(root + "/err").find(message) != std::string::npos);
     CHECK(micarl::testing::read_text(root + "/claims.md") == "the stored report\n");
   }
+  fs::remove_all(root);
+}
+
+TEST_CASE("summarize --final: a row per stored configuration, a row per run, and a malformed run refused by name") {
+  const std::string root = "build/test_final";
+  fs::remove_all(root);
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int seed) { return 400.0 + seed; });
+  write_runs(root, "sweep/micarl-CartPole-v1-n10-eta5-E64", [](int, int) { return 100.0; }, 1e-3, 0.65, 1e-4, 1);
+  const std::string command = "build/micarl summarize --final " + root + "/final.csv --seeds-out " + root +
+                              "/seeds.csv --results " + root + " 2>" + root + "/err";
+  REQUIRE(micarl::testing::run_shell(command) == 0);
+  const std::string table = micarl::testing::read_text(root + "/final.csv");
+  CHECK(table.rfind("config,runs,reward_mean,reward_median,reward_iqm,reward_ci_low,reward_ci_high,eval_reward_mean", 0) == 0);
+  // Seeds 401..405: mean 403, median 403, IQM 403 (402, 403, 404).
+  CHECK(table.find("\nmicarl-CartPole-v1-n10-eta0.1,5,403,403,403,") != std::string::npos);
+  // One seed: no interval.
+  CHECK(table.find("\nsweep/micarl-CartPole-v1-n10-eta5-E64,1,100,100,100,nan,nan,") != std::string::npos);
+  const std::string seeds = micarl::testing::read_text(root + "/seeds.csv");
+  CHECK(seeds.find("\nmicarl-CartPole-v1-n10-eta0.1,5,405,405,0.001,0.65,0.0001\n") != std::string::npos);
+
+  { std::ofstream(root + "/runs/micarl-CartPole-v1-n10-eta0.1/seed3.csv") << "iteration,steps\n1,x\n"; }
+  CHECK(micarl::testing::run_shell(command) == 2);
+  CHECK(micarl::testing::read_text(root + "/err").find("seed3.csv:2") != std::string::npos);
+  CHECK(micarl::testing::read_text(root + "/final.csv") == table);  // the stored table is kept
   fs::remove_all(root);
 }

@@ -171,7 +171,14 @@ TEST_CASE("a second writer of the same result exits 2 at once; the first one's l
   fs::remove(out + ".checkpoint");
   CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 0);
   CHECK(read_lines(out).size() == 31u);
-  CHECK(leftovers(dir, {"run.csv", "pid"}) == "");
+  // Beside the result, its provenance: which source, build and command made it.
+  const std::string provenance = read_text(dir + "/run.provenance");
+  for (const std::string key : {"source_commit = ", "source_sha256 = ", "compiler = ", "cxxflags = ", "isa = x86-64",
+                                "cpu = ", "finished = 20", "wall_seconds = ", "resumed_from_checkpoint = no"})
+    CHECK_MESSAGE(provenance.find("\n" + key) != std::string::npos, key);
+  CHECK(provenance.find("\ncommand = build/micarl train ") != std::string::npos);
+  CHECK(provenance.find(" --out " + out + "\n") != std::string::npos);
+  CHECK(leftovers(dir, {"run.csv", "run.provenance", "pid"}) == "");
   fs::remove_all(dir);
 }
 
