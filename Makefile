@@ -44,7 +44,8 @@ help:
 	@echo "make bench         single-thread speed figures, one 'bench: NAME VALUE UNIT' line each"
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
-	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4)"
+	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4),"
+	@echo "                   figure-final (each seed's final reward, IQM and interval); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
@@ -197,17 +198,29 @@ claims: | $(BUILD)/micarl
 	  --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
 	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv --results results
 
-figures: figure-zoom figure-4env figure-n
-figure-zoom: figures/zoom.png
-figure-4env: figures/4env.png
-figure-n: figures/n.png
+# BAND=ci shades the 95% bootstrap interval of the mean instead of the paper's +-1 std, into
+# figures/NAME-ci.png (figures/common.gp).
+BAND ?= std
+FIG := $(if $(filter ci,$(BAND)),-ci,)
+figures: figure-zoom figure-4env figure-n figure-final
+figure-zoom: figures/zoom$(FIG).png
+figure-4env: figures/4env$(FIG).png
+figure-n: figures/n$(FIG).png
+figure-final: figures/final.png
 
-figures/zoom.png: figures/zoom.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
-figures/4env.png: figures/4env.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
-figures/n.png: figures/n.gp figures/common.gp $(call means_of,$(N_CONFIGS))
+figures/zoom$(FIG).png: figures/zoom.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
+figures/4env$(FIG).png: figures/4env.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
+figures/n$(FIG).png: figures/n.gp figures/common.gp $(call means_of,$(N_CONFIGS))
+# The final-value figure (rliable's way): each seed's final reward and the IQM with its interval,
+# from the final values of whatever is stored (no training).
+figures/final.png: figures/final.gp results/final.csv
+.PHONY: results/final.csv
+results/final.csv: | $(BUILD)/micarl
+	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv --results results
 figures/%.png:
 	gnuplot -e "best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
-	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'" figures/$*.gp
+	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'" \
+	  figures/$(patsubst %-ci,%,$*).gp
 
 clean:
 	rm -rf build build-portable

@@ -5,8 +5,8 @@
 # KL: sum over actions of pi_new (log pi_new - log pi_old), no smoothing constant.
 load "figures/common.gp"
 set terminal pngcairo size 1600,1400 font "Sans,9" noenhanced
-set output "figures/4env.png"
-set multiplot layout 4,4
+set output "figures/4env".band_suffix.".png"
+set multiplot layout 4,4 title "mean over seeds; ".band_words
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
 do for [k = 1:4] {

@@ -1,5 +1,6 @@
 # Shared settings of the figures. Every figure reads results/mean/CONFIG.csv: per row the steps
-# and, for each logged figure NAME, NAME_mean and NAME_std over the five seeds.
+# and, for each logged figure NAME, NAME_mean, NAME_std and NAME_ci_low/NAME_ci_high over the
+# five seeds.
 set datafile separator ","
 set datafile columnheaders
 set terminal pngcairo size 1500,420 font "Sans,10" noenhanced
@@ -18,7 +19,14 @@ color_n10 = "#9467bd"; color_n20 = "#ff7f0e"; color_n50 = "#1f77b4"
 # curves are their evaluation reward (rlberry's evaluations, as in the paper).
 micarl_reward = "reward"
 baseline_reward = "eval_reward"
-lo(name) = column(name."_mean") - column(name."_std")
-hi(name) = column(name."_mean") + column(name."_std")
+# The shaded band: band = "std" (the default, as the paper: mean +-1 standard deviation over
+# the seeds) or "ci" (the 95% bootstrap interval of the mean over the seeds; `make figures
+# BAND=ci` draws figures/NAME-ci.png). band_words says which, in each figure's key.
+if (!exists("band")) band = "std"
+if (band ne "std" && band ne "ci") print "band must be std or ci, not ".band; exit status 2
+band_suffix = band eq "ci" ? "-ci" : ""
+band_words = band eq "ci" ? "shaded: 95% bootstrap interval of the mean" : "shaded: +-1 std over seeds"
+lo(name) = band eq "ci" ? column(name."_ci_low") : column(name."_mean") - column(name."_std")
+hi(name) = band eq "ci" ? column(name."_ci_high") : column(name."_mean") + column(name."_std")
 mid(name) = column(name."_mean")
 million_steps(dummy) = column("steps") / 1e6

@@ -1,9 +1,10 @@
 # Figure "n" (paper appendix Fig. 4): MicaRL's training reward with n = 10, 20, 50 new units per
-# iteration, at each environment's best eta; mean over five seeds, shaded +-1 std.
+# iteration, at each environment's best eta; mean over five seeds, shaded +-1 std (or, with band="ci", the
+# bootstrap interval of the mean: common.gp).
 load "figures/common.gp"
 set terminal pngcairo size 1800,420 font "Sans,10" noenhanced
-set output "figures/n.png"
-set multiplot layout 1,4
+set output "figures/n".band_suffix.".png"
+set multiplot layout 1,4 title "mean over seeds; ".band_words
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
 do for [k = 1:4] {

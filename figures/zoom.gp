@@ -1,9 +1,10 @@
 # Figure "zoom" (paper Fig. 2): reward curves near their final values on CartPole-v1,
 # Acrobot-v1 and Pendulum-v1; MicaRL (training reward) vs DQN and A2C (evaluation reward);
-# mean over five seeds, shaded +-1 standard deviation.
+# mean over five seeds, shaded +-1 standard deviation (or, with band="ci", the bootstrap interval
+# of the mean: common.gp).
 load "figures/common.gp"
-set output "figures/zoom.png"
-set multiplot layout 1,3
+set output "figures/zoom".band_suffix.".png"
+set multiplot layout 1,3 title "mean over seeds; ".band_words
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum
 ylow = "300 -200 -600"

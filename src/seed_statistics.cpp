@@ -89,6 +89,8 @@ SeedSummary summarize_seeds(const std::vector<double>& values) {
   s.median = median_of(values);
   s.iqm = interquartile_mean(values);
   s.mean_interval = bootstrap_mean_interval(values);
+  s.iqm_interval = bootstrap_interval({static_cast<int>(values.size())},
+                                      [&](const SeedDraw& d) { return interquartile_mean(pick(values, d[0])); });
   return s;
 }
 

@@ -55,6 +55,7 @@ struct SeedSummary {
   std::vector<double> values;  // one per seed
   double mean = 0, median = 0, iqm = 0;
   Interval mean_interval;  // bootstrap interval of the mean
+  Interval iqm_interval;   // and of the IQM (what rliable draws)
 };
 SeedSummary summarize_seeds(const std::vector<double>& values);
 

@@ -5,7 +5,8 @@
 //       seed with its mean, median, IQM and 95% bootstrap interval;
 //   micarl summarize --final FINAL.csv [--seeds-out SEEDS.csv] [--results DIR]
 //       the final values of every configuration stored under DIR/runs: one row per
-//       configuration in FINAL.csv, one row per seed in SEEDS.csv (for the final-value figure).
+//       configuration in FINAL.csv (mean, median, IQM, and the 95% bootstrap intervals of the
+//       mean and of the IQM), one row per seed in SEEDS.csv (for the final-value figure).
 #include <boost/program_options.hpp>
 #include <algorithm>
 #include <cmath>
@@ -52,7 +53,7 @@ FinalColumn final_column(const std::vector<ResultsTable>& runs, const std::strin
   }
   f.defined = !present.empty();
   if (f.defined) f.summary = summarize_seeds(present);
-  if (present.size() < 2) f.summary.mean_interval = {NAN, NAN};  // one value has no spread to resample
+  if (present.size() < 2) f.summary.mean_interval = f.summary.iqm_interval = {NAN, NAN};  // no spread to resample
   return f;
 }
 
@@ -91,7 +92,8 @@ std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configura
 void write_final_tables(const std::string& results_dir, const std::string& final_path, const std::string& seeds_path) {
   std::string table = "config,runs";
   for (const auto& c : kFinalColumns)
-    for (const char* stat : {"mean", "median", "iqm", "ci_low", "ci_high"}) table += "," + c + "_" + stat;
+    for (const char* stat : {"mean", "median", "iqm", "ci_low", "ci_high", "iqm_ci_low", "iqm_ci_high"})
+      table += "," + c + "_" + stat;
   table += "\n";
   std::string seeds = "config,seed";
   for (const auto& c : kFinalColumns) seeds += "," + c;
@@ -103,7 +105,8 @@ void write_final_tables(const std::string& results_dir, const std::string& final
     for (const auto& c : kFinalColumns) columns.push_back(final_column(runs, c));
     table += config + "," + std::to_string(runs.size());
     for (const auto& f : columns)
-      for (double x : {f.summary.mean, f.summary.median, f.summary.iqm, f.summary.mean_interval.low, f.summary.mean_interval.high})
+      for (double x : {f.summary.mean, f.summary.median, f.summary.iqm, f.summary.mean_interval.low, f.summary.mean_interval.high,
+                       f.summary.iqm_interval.low, f.summary.iqm_interval.high})
         table += "," + csv_number(f.defined ? x : NAN);
     table += "\n";
     for (size_t r = 0; r < runs.size(); ++r) {

@@ -224,7 +224,7 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   // Seeds 401..405: mean 403, median 403, IQM 403 (402, 403, 404).
   CHECK(table.find("\nmicarl-CartPole-v1-n10-eta0.1,5,403,403,403,") != std::string::npos);
   // One seed: no interval.
-  CHECK(table.find("\nsweep/micarl-CartPole-v1-n10-eta5-E64,1,100,100,100,nan,nan,") != std::string::npos);
+  CHECK(table.find("\nsweep/micarl-CartPole-v1-n10-eta5-E64,1,100,100,100,nan,nan,nan,nan,") != std::string::npos);
   const std::string seeds = micarl::testing::read_text(root + "/seeds.csv");
   CHECK(seeds.find("\nmicarl-CartPole-v1-n10-eta0.1,5,405,405,0.001,0.65,0.0001\n") != std::string::npos);
 

@@ -29,6 +29,8 @@ TEST_CASE("constant seeds give a zero-width interval at the constant") {
   CHECK(s.iqm == 7);
   CHECK(s.mean_interval.low == 7);
   CHECK(s.mean_interval.high == 7);
+  CHECK(s.iqm_interval.low == 7);
+  CHECK(s.iqm_interval.high == 7);
   const Comparison c = compare_seeds({12, 12, 12}, {7, 7, 7, 7, 7});
   CHECK(c.difference == 5);
   CHECK(c.difference_interval.low == 5);
