@@ -220,7 +220,7 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
                               "/seeds.csv --results " + root + " 2>" + root + "/err";
   REQUIRE(micarl::testing::run_shell(command) == 0);
   const std::string table = micarl::testing::read_text(root + "/final.csv");
-  CHECK(table.rfind("config,runs,reward_mean,reward_median,reward_iqm,reward_ci_low,reward_ci_high,eval_reward_mean", 0) == 0);
+  CHECK(table.rfind("config,runs,reward_mean,reward_median,reward_iqm,reward_ci_low,reward_ci_high,reward_iqm_ci_low,reward_iqm_ci_high,eval_reward_mean", 0) == 0);
   // Seeds 401..405: mean 403, median 403, IQM 403 (402, 403, 404).
   CHECK(table.find("\nmicarl-CartPole-v1-n10-eta0.1,5,403,403,403,") != std::string::npos);
   // One seed: no interval.
