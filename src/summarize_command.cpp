@@ -3,6 +3,8 @@
 //       the mean curve of one configuration's seeds, row by row (mean, std and the bootstrap
 //       interval of the mean), and on standard output each measured column's final value per
 //       seed with its mean, median, IQM and 95% bootstrap interval;
+//   micarl summarize --compare X_DIR Y_DIR
+//       two configurations' final values compared: X - Y and P(X > Y) with their intervals;
 //   micarl summarize --final FINAL.csv [--seeds-out SEEDS.csv] [--results DIR]
 //       the final values of every configuration stored under DIR/runs: one row per
 //       configuration in FINAL.csv (mean, median, IQM, and the 95% bootstrap intervals of the
@@ -71,21 +73,30 @@ void print_final_values(const std::string& config, const std::vector<ResultsTabl
   }
 }
 
+// The seedK.csv files directly in DIR, in seed order.
+std::vector<std::pair<int, std::string>> seed_files_in(const std::filesystem::path& dir) {
+  static const std::regex seed_file("seed([0-9]+)\\.csv");
+  std::vector<std::pair<int, std::string>> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && std::regex_match(name, m, seed_file)) files.emplace_back(std::stoi(m[1]), entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 // Every configuration under RUNS_DIR: a directory holding seedK.csv files (the sweep's are one
 // level deeper), named by its path below RUNS_DIR, with its runs in seed order.
 std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir) {
   namespace fs = std::filesystem;
-  std::map<std::string, std::vector<std::pair<int, std::string>>> found;
   if (!fs::is_directory(runs_dir)) throw std::invalid_argument("--results: no directory " + runs_dir);
-  const std::regex seed_file("seed([0-9]+)\\.csv");
-  for (const auto& entry : fs::recursive_directory_iterator(runs_dir)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (!entry.is_regular_file() || !std::regex_match(name, m, seed_file)) continue;
-    const std::string config = fs::relative(entry.path().parent_path(), runs_dir).generic_string();
-    found[config].emplace_back(std::stoi(m[1]), entry.path().string());
-  }
-  for (auto& [config, runs] : found) std::sort(runs.begin(), runs.end());
+  std::map<std::string, std::vector<std::pair<int, std::string>>> found;
+  for (const auto& entry : fs::recursive_directory_iterator(runs_dir))
+    if (entry.is_directory()) {
+      auto files = seed_files_in(entry.path());
+      if (!files.empty()) found[fs::relative(entry.path(), runs_dir).generic_string()] = std::move(files);
+    }
   return found;
 }
 
@@ -119,6 +130,29 @@ void write_final_tables(const std::string& results_dir, const std::string& final
   if (!seeds_path.empty()) write_file_atomically(seeds_path, seeds);
 }
 
+// Two configurations' final values, column by column: X - Y with its interval and P(X > Y).
+void print_comparison(const std::string& x_dir, const std::string& y_dir) {
+  std::vector<ResultsTable> x, y;
+  for (const auto& [dir, runs] : {std::pair{x_dir, &x}, std::pair{y_dir, &y}}) {
+    if (!std::filesystem::is_directory(dir)) throw std::invalid_argument("--compare: no directory " + dir);
+    const auto files = seed_files_in(dir);
+    if (files.empty()) throw std::invalid_argument("--compare: no seedK.csv in " + dir);
+    for (const auto& [seed, path] : files) runs->push_back(read_results(path));
+  }
+  std::printf("X = %s (%zu runs), Y = %s (%zu runs): final values, X - Y and P(X > Y), 95%% bootstrap intervals\n",
+              x_dir.c_str(), x.size(), y_dir.c_str(), y.size());
+  for (const auto& column : kFinalColumns) {
+    const FinalColumn fx = final_column(x, column), fy = final_column(y, column);
+    if (!fx.defined || !fy.defined) continue;
+    const Comparison c = compare_seeds(fx.summary.values, fy.summary.values);
+    std::printf("  %-11s X %s, Y %s | X - Y %s [%s, %s] | P(X > Y) %s [%s, %s]\n", column.c_str(),
+                csv_number(fx.summary.mean).c_str(), csv_number(fy.summary.mean).c_str(), csv_number(c.difference).c_str(),
+                csv_number(c.difference_interval.low).c_str(), csv_number(c.difference_interval.high).c_str(),
+                csv_number(c.improvement).c_str(), csv_number(c.improvement_interval.low).c_str(),
+                csv_number(c.improvement_interval.high).c_str());
+  }
+}
+
 }  // namespace
 
 int summarize_command(int argc, char** argv) {
@@ -130,11 +164,19 @@ int summarize_command(int argc, char** argv) {
       "runs", po::value(&runs)->multitoken(), "results files of one configuration (positional)")(
       "final", po::value(&final_table), "instead: the final-value table of every configuration under RESULTS/runs")(
       "seeds-out", po::value(&seeds_out), "with --final: the final values of every run, one row each")(
-      "results", po::value(&results)->default_value("results"), "with --final: the results folder");
+      "results", po::value(&results)->default_value("results"), "with --final: the results folder")(
+      "compare", po::value<std::vector<std::string>>()->multitoken(),
+      "instead: X_DIR Y_DIR, two configurations' folders of seedK.csv compared on their final values");
   po::positional_options_description positional;
   positional.add("runs", -1);
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm, positional)) return 0;
+  if (vm.count("compare")) {
+    const auto dirs = vm["compare"].as<std::vector<std::string>>();
+    if (dirs.size() != 2) throw std::invalid_argument("--compare takes two folders, X_DIR Y_DIR");
+    print_comparison(dirs[0], dirs[1]);
+    return 0;
+  }
   if (!final_table.empty()) {
     if (!out.empty() || !runs.empty()) throw std::invalid_argument("--final reads every stored run itself: give no --out or runs");
     check_output_path("--final", final_table, {});

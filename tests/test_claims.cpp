@@ -228,6 +228,14 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   const std::string seeds = micarl::testing::read_text(root + "/seeds.csv");
   CHECK(seeds.find("\nmicarl-CartPole-v1-n10-eta0.1,5,405,405,0.001,0.65,0.0001\n") != std::string::npos);
 
+  // --compare: X - Y and P(X > Y) of two configurations' final values (here one against itself).
+  const std::string dir = root + "/runs/micarl-CartPole-v1-n10-eta0.1";
+  REQUIRE(micarl::testing::run_shell("build/micarl summarize --compare " + dir + " " + dir + " >" + root + "/cmp") == 0);
+  CHECK(micarl::testing::read_text(root + "/cmp").find("reward      X 403, Y 403 | X - Y 0 [") != std::string::npos);
+  CHECK(micarl::testing::read_text(root + "/cmp").find("| P(X > Y) 0.5 [") != std::string::npos);
+  CHECK(micarl::testing::run_shell("build/micarl summarize --compare " + dir + " 2>" + root + "/err") == 2);
+  CHECK(micarl::testing::read_text(root + "/err").find("--compare takes two folders") != std::string::npos);
+
   { std::ofstream(root + "/runs/micarl-CartPole-v1-n10-eta0.1/seed3.csv") << "iteration,steps\n1,x\n"; }
   CHECK(micarl::testing::run_shell(command) == 2);
   CHECK(micarl::testing::read_text(root + "/err").find("seed3.csv:2") != std::string::npos);
