@@ -141,7 +141,8 @@ means_of = $(foreach c,$(1),results/mean/$c.csv)
 JOBS ?= $(shell nproc)
 reproduce: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
-	@$(MAKE) --no-print-directory -j$(JOBS) figures
+	@$(MAKE) --no-print-directory -j$(JOBS) runs
+	@$(MAKE) --no-print-directory figures
 	@$(MAKE) --no-print-directory claims
 	@$(MAKE) --no-print-directory -j$(JOBS) sweep
 	@$(MAKE) --no-print-directory claims
@@ -196,31 +197,41 @@ claims: | $(BUILD)/micarl
 	$(BUILD)/micarl claims --results results --out results/claims.md \
 	  --best $(foreach e,$(ENVS),$e=$(BEST_$e)) \
 	  --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
-	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv --results results
+	@$(MAKE) --no-print-directory final-values
 
+# Figures are drawn from what is stored, never a run (seconds): figures/stored_means.sh recomputes
+# a configuration's mean curve from its stored seeds when they changed (a curve with fewer than
+# five says so in its key, and the missing paths go to stderr), then gnuplot draws
+# figures/NAME.png and figures/NAME.pdf (vector). Only runs, sweep, ablations and reproduce train.
 # BAND=ci shades the 95% bootstrap interval of the mean instead of the paper's +-1 std, into
-# figures/NAME-ci.png (figures/common.gp).
+# figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
-FIG := $(if $(filter ci,$(BAND)),-ci,)
-figures: figure-zoom figure-4env figure-n figure-final
-figure-zoom: figures/zoom$(FIG).png
-figure-4env: figures/4env$(FIG).png
-figure-n: figures/n$(FIG).png
-figure-final: figures/final.png
+FIGURES := zoom 4env n final
+FIGURE_CONFIGS_zoom := $(MAIN_CONFIGS)
+FIGURE_CONFIGS_4env := $(MAIN_CONFIGS)
+FIGURE_CONFIGS_n    := $(N_CONFIGS)
+GNUPLOT_VARS = best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
+  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'
+# Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
+MAKE_BINARY := $(MAKE) --no-print-directory -s $(BUILD)/micarl >&2 && echo $(BUILD)/micarl
+.PHONY: figures $(FIGURES:%=figure-%) final-values
+figures: $(FIGURES:%=figure-%)
+$(FIGURES:%=figure-%): figure-%: deps
+	@figures/stored_means.sh "$(MAKE_BINARY)" $(FIGURE_CONFIGS_$*)
+	@$(if $(filter final,$*),$(MAKE) --no-print-directory final-values)
+	@for fmt in png pdf; do \
+	  gnuplot -e "$(GNUPLOT_VARS); fmt='$$fmt'" figures/$*.gp 2> >(grep -v 'Cannot find or open file' >&2) || exit 2; \
+	done
+	@echo "figures/$*$(if $(filter ci,$(BAND)),$(if $(filter final,$*),,-ci),).png and .pdf"
 
-figures/zoom$(FIG).png: figures/zoom.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
-figures/4env$(FIG).png: figures/4env.gp figures/common.gp $(call means_of,$(MAIN_CONFIGS))
-figures/n$(FIG).png: figures/n.gp figures/common.gp $(call means_of,$(N_CONFIGS))
-# The final-value figure (rliable's way): each seed's final reward and the IQM with its interval,
-# from the final values of whatever is stored (no training).
-figures/final.png: figures/final.gp results/final.csv
-.PHONY: results/final.csv
-results/final.csv: | $(BUILD)/micarl
-	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv --results results
-figures/%.png:
-	gnuplot -e "best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
-	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'" \
-	  figures/$(patsubst %-ci,%,$*).gp
+# results/final.csv and final_seeds.csv (the final values of every stored configuration), unless
+# results/final.sources shows that the stored runs are the ones they were computed from.
+final-values:
+	@hashes=$$(find results/runs -name 'seed*.csv' | LC_ALL=C sort | xargs -r sha256sum); \
+	if [ ! -f results/final.csv ] || [ "$$hashes" != "$$(cat results/final.sources 2>/dev/null)" ]; then \
+	  micarl=$$($(MAKE_BINARY)) && $$micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
+	    --results results && echo "$$hashes" > results/final.sources; \
+	fi
 
 clean:
 	rm -rf build build-portable

@@ -4,8 +4,7 @@
 # residual (MicaRL: Bellman residual of its delta targets; DQN: TD error; A2C: critic error).
 # KL: sum over actions of pi_new (log pi_new - log pi_old), no smoothing constant.
 load "figures/common.gp"
-set terminal pngcairo size 1600,1400 font "Sans,9" noenhanced
-set output "figures/4env".band_suffix.".png"
+eval terminal("4env", 1600, 1400, 9)
 set multiplot layout 4,4 title "mean over seeds; ".band_words
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
@@ -16,11 +15,11 @@ do for [k = 1:4] {
   unset logscale y
   set yrange [*:*]
   plot mean(m) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) with filledcurves lc rgb color_micarl notitle, \
-       mean(m) using (million_steps(0)):(mid(micarl_reward)) with lines lw 2 lc rgb color_micarl title "MicaRL", \
+       mean(m) using (million_steps(0)):(mid(micarl_reward)) with lines lw 2 lc rgb color_micarl title "MicaRL".seeds_note(m), \
        mean("dqn-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_dqn notitle, \
-       mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN", \
+       mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN".seeds_note("dqn-".env), \
        mean("a2c-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_a2c notitle, \
-       mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C"
+       mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C".seeds_note("a2c-".env)
   set title env." - loss"
   set logscale y
   plot mean(m) using (million_steps(0)):(mid("loss")) with lines lw 2 lc rgb color_micarl title "MicaRL", \

@@ -3,15 +3,22 @@
 # five seeds.
 set datafile separator ","
 set datafile columnheaders
-set terminal pngcairo size 1500,420 font "Sans,10" noenhanced
 set grid lc rgb "#dddddd"
 set key top left Left reverse samplen 2 box opaque
 set xlabel "environment steps (millions)"
+set xrange [0:1]
 set xtics 0.25
 set format y "%g"
 set style fill transparent solid 0.2 noborder
 
 mean(config) = "results/mean/".config.".csv"
+# How many seeds a configuration's mean curve rests on (its `runs` column; 0: none stored), and
+# what a curve's key says when that is not all five.
+seeds_of(config) = int(system("cat ".mean(config)." 2>/dev/null | awk -F, 'NR == 2 { n = $NF } END { print n + 0 }'"))
+seeds_note(config) = seeds_of(config) >= 5 ? "" : seeds_of(config) == 0 ? " (not run)" : sprintf(" (%d of 5 seeds)", seeds_of(config))
+# gnuplot leaves a missing file out of the key: a curve not run at all gets its key entry from
+# `NaN ... title not_run(CONFIG, NAME)` instead (an empty title adds no entry).
+not_run(config, name) = seeds_of(config) == 0 ? name." (not run)" : ""
 color_micarl = "#1f77b4"; color_dqn = "#d62728"; color_a2c = "#2ca02c"
 color_n10 = "#9467bd"; color_n20 = "#ff7f0e"; color_n50 = "#1f77b4"
 
@@ -26,6 +33,15 @@ if (!exists("band")) band = "std"
 if (band ne "std" && band ne "ci") print "band must be std or ci, not ".band; exit status 2
 band_suffix = band eq "ci" ? "-ci" : ""
 band_words = band eq "ci" ? "shaded: 95% bootstrap interval of the mean" : "shaded: +-1 std over seeds"
+# fmt = "png" (the default) or "pdf": `eval terminal(NAME, WIDTH, HEIGHT, POINTS)` sets the
+# terminal and figures/NAME.png (pixels, a POINTS-point font) or figures/NAME.pdf (vector, the
+# same layout at 150 pixels an inch).
+if (!exists("fmt")) fmt = "png"
+terminal(name, w, h, points) = fmt eq "pdf" \
+  ? sprintf("set terminal pdfcairo size %.2fin,%.2fin font 'Sans,%g' noenhanced; set output 'figures/%s%s.pdf'", \
+            w / 150.0, h / 150.0, points * 0.6, name, band_suffix) \
+  : sprintf("set terminal pngcairo size %d,%d font 'Sans,%g' noenhanced; set output 'figures/%s%s.png'", \
+            w, h, points, name, band_suffix)
 lo(name) = band eq "ci" ? column(name."_ci_low") : column(name."_mean") - column(name."_std")
 hi(name) = band eq "ci" ? column(name."_ci_high") : column(name."_mean") + column(name."_std")
 mid(name) = column(name."_mean")

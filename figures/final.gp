@@ -4,16 +4,15 @@
 # library rliable draws them. The reward is the one the paper plots: MicaRL's training reward,
 # the baselines' evaluation reward. Reads results/final_seeds.csv and results/final.csv
 # (`micarl summarize --final`).
-set datafile separator ","
-set datafile columnheaders
-set terminal pngcairo size 1600,420 font "Sans,10" noenhanced
-set output "figures/final.png"
-set grid ytics lc rgb "#dddddd"
+load "figures/common.gp"
+band_suffix = ""  # (no band here)
+eval terminal("final", 1600, 420, 10)
+unset xlabel
+set grid noxtics ytics
 set key off
 set multiplot layout 1,4 title "final reward per seed (points) and IQM with its 95% bootstrap interval (bars)"
 seeds = "results/final_seeds.csv"
 final = "results/final.csv"
-color_micarl = "#1f77b4"; color_dqn = "#d62728"; color_a2c = "#2ca02c"
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
 set xrange [0.4:3.6]

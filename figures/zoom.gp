@@ -3,7 +3,7 @@
 # mean over five seeds, shaded +-1 standard deviation (or, with band="ci", the bootstrap interval
 # of the mean: common.gp).
 load "figures/common.gp"
-set output "figures/zoom".band_suffix.".png"
+eval terminal("zoom", 1500, 420, 10)
 set multiplot layout 1,3 title "mean over seeds; ".band_words
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum
@@ -16,10 +16,13 @@ do for [k = 1:3] {
   set ylabel "return"
   set yrange [word(ylow, k):word(yhigh, k)]
   plot mean(m) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) with filledcurves lc rgb color_micarl notitle, \
-       mean(m) using (million_steps(0)):(mid(micarl_reward)) with lines lw 2 lc rgb color_micarl title "MicaRL ".word(bests, k), \
+       mean(m) using (million_steps(0)):(mid(micarl_reward)) with lines lw 2 lc rgb color_micarl title "MicaRL ".word(bests, k).seeds_note(m), \
        mean("dqn-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_dqn notitle, \
-       mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN", \
+       mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN".seeds_note("dqn-".env), \
        mean("a2c-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_a2c notitle, \
-       mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C"
+       mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C".seeds_note("a2c-".env), \
+       NaN with lines lw 2 lc rgb color_micarl title not_run(m, "MicaRL ".word(bests, k)), \
+       NaN with lines lw 2 lc rgb color_dqn title not_run("dqn-".env, "DQN"), \
+       NaN with lines lw 2 lc rgb color_a2c title not_run("a2c-".env, "A2C")
 }
 unset multiplot
