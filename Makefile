@@ -50,6 +50,7 @@ help:
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
+	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/"
 
@@ -232,6 +233,13 @@ final-values:
 	  micarl=$$($(MAKE_BINARY)) && $$micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
 	    --results results && echo "$$hashes" > results/final.sources; \
 	fi
+
+# Proof that the stored results come from this code: stored runs run again and compared, every
+# column but `seconds` (tests/check_results.sh). A cheap sample by default; ALL=1 for every run.
+.PHONY: check-results
+check-results: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
 
 clean:
 	rm -rf build build-portable

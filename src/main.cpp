@@ -3,6 +3,7 @@
 //   micarl replay --reference FILE.csv [--env ID]
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
+//   micarl build-info
 // Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -168,7 +169,8 @@ int usage() {
   std::cerr << "usage: micarl train --algo micarl|dqn|a2c --env ID [options]   (micarl train --help)\n"
                "       micarl replay --reference FILE.csv [--env ID]\n"
                "       micarl summarize --out MEAN.csv RUN.csv...\n"
-               "       micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]\n";
+               "       micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]\n"
+               "       micarl build-info   (the source and instruction set this binary was built from and for)\n";
   return kBadInput;
 }
 
@@ -188,6 +190,10 @@ int main(int argc, char** argv) {
     if (command == "replay") return replay_command(argc - 1, argv + 1);
     if (command == "summarize") return summarize_command(argc - 1, argv + 1);
     if (command == "claims") return claims_command(argc - 1, argv + 1);
+    if (command == "build-info") {  // what this binary was built from and for (as in every RESULT.provenance)
+      std::cout << build_info_text();
+      return 0;
+    }
     if (command == "--help" || command == "-h" || command == "help") {
       usage();
       return 0;

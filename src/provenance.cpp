@@ -116,12 +116,9 @@ std::string build_isa() {
   return isa;
 }
 
-std::string provenance_text(double wall_seconds, bool resumed) {
+std::string build_info_text() {
   std::ostringstream out;
-  char seconds[32];
-  std::snprintf(seconds, sizeof seconds, "%.1f", wall_seconds);
-  out << "# Where this result comes from (written by build/micarl when the run completed).\n"
-      << "source_commit = " << MICARL_SOURCE_COMMIT << "\n"
+  out << "source_commit = " << MICARL_SOURCE_COMMIT << "\n"
       << "source_uncommitted_changes = " << MICARL_SOURCE_DIRTY << "\n"
       << "source_sha256 = " << MICARL_SOURCE_SHA256 << "\n"
 #ifdef __clang__
@@ -131,7 +128,16 @@ std::string provenance_text(double wall_seconds, bool resumed) {
 #endif
       << "cxxflags = " << MICARL_CXXFLAGS << "\n"
       << "march = " << MICARL_MARCH << "\n"
-      << "isa = " << build_isa() << "\n"
+      << "isa = " << build_isa() << "\n";
+  return out.str();
+}
+
+std::string provenance_text(double wall_seconds, bool resumed) {
+  std::ostringstream out;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.1f", wall_seconds);
+  out << "# Where this result comes from (written by build/micarl when the run completed).\n"
+      << build_info_text()
       << "cpu = " << one_line(cpu_model()) << "\n"
       << "finished = " << utc_now() << "\n"
       << "wall_seconds = " << seconds << "\n"

@@ -18,6 +18,10 @@ void record_command_line(int argc, char** argv);
 // same bytes.
 std::string build_isa();
 
+// The build's part of it: source commit and hash, compiler, flags, -march, instruction set
+// (`micarl build-info` prints it).
+std::string build_info_text();
+
 // The provenance text of a run that took `wall_seconds` (resumed: it went on from a checkpoint).
 std::string provenance_text(double wall_seconds, bool resumed);
 

@@ -1,0 +1,48 @@
+// The stored results still come from this code: `make check-results`' cheapest comparison (the
+// first rows of one stored MicaRL run and one stored A2C run), so that a change which silently
+// invalidates the stored results fails the suite; and the check itself, on a tampered copy.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_helpers.hpp"
+
+using namespace micarl::testing;
+namespace fs = std::filesystem;
+
+TEST_CASE("the first rows of stored MicaRL and A2C runs come back byte for byte (seconds aside)") {
+  const std::string out = "build/test_stored_results.out";
+  const int status = run_shell("tests/check_results.sh build/micarl results/runs/micarl-CartPole-v1-n10-eta0.1/seed1.csv:3 "
+                               "results/runs/a2c-CartPole-v1/seed1.csv:3 >" + out + " 2>&1");
+  const std::string text = read_text(out);
+  MESSAGE(text);
+  CHECK(status == 0);
+  // Either the same, or skipped because the stored run names another instruction set.
+  for (const std::string run : {"micarl-CartPole-v1-n10-eta0.1", "a2c-CartPole-v1"})
+    CHECK((text.find("results/runs/" + run + "/seed1.csv: same (its first 3 rows)") != std::string::npos ||
+           text.find("results/runs/" + run + "/seed1.csv: skipped") != std::string::npos));
+}
+
+TEST_CASE("check-results names the first row that differs, exits 1, and skips another instruction set") {
+  const std::string dir = "build/test_check_results/runs/a2c-CartPole-v1";
+  fs::remove_all("build/test_check_results");
+  fs::create_directories(dir);
+  // Row 2 of a copy of a stored run, one digit changed.
+  std::ifstream in("results/runs/a2c-CartPole-v1/seed1.csv");
+  std::ofstream copy(dir + "/seed1.csv");
+  std::string line;
+  for (int k = 0; std::getline(in, line); ++k) {
+    if (k == 2) line[line.find(',') + 1] = line[line.find(',') + 1] == '9' ? '8' : '9';  // the steps column
+    copy << line << "\n";
+  }
+  copy.close();
+  CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") != 0);
+  CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
+  CHECK(read_text("build/test_check_results/out").find("check-results: 0 same, 1 differ, 0 skipped") != std::string::npos);
+  // Stored by a binary for another instruction set: equal bytes are not expected, so it is skipped.
+  { std::ofstream(dir + "/seed1.provenance") << "isa = aarch64+sve\n"; }
+  CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") == 0);
+  CHECK(read_text("build/test_check_results/out").find("skipped (stored by a binary for aarch64+sve") != std::string::npos);
+  fs::remove_all("build/test_check_results");
+}
