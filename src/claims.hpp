@@ -42,6 +42,8 @@ struct ClaimInputs {
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
 std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
+// The same rows as LaTeX longtables (booktabs), for paper/article.tex.
+std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
 
 // argv[0] is "claims": --results DIR --best ENV=nN-etaX ... [--ablation CONFIG:SUFFIX ...] --out FILE.md
 int claims_command(int argc, char** argv);

@@ -242,3 +242,25 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   CHECK(micarl::testing::read_text(root + "/final.csv") == table);  // the stored table is kept
   fs::remove_all(root);
 }
+
+#include "latex.hpp"
+
+TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
+  CHECK(latex_text("50% of {a_b} & `--envs 1` is **bold**, x >= 1") ==
+        "50\\% of \\{a\\_b\\} \\& \\texttt{--envs 1} is \\textbf{bold}, x \\textgreater{}= 1");
+  const std::string root = "build/test_claims_latex";
+  fs::remove_all(root);
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int seed) { return 495.0 + seed; });
+  ClaimInputs in = inputs(root);
+  in.ablations = {"micarl-CartPole-v1-n10-eta0.1:envs1"};
+  const auto checks = evaluate_claims(in);
+  const auto ablations = evaluate_ablations(in);
+  const std::string tex = claims_latex(checks, ablations);
+  for (const auto& c : checks) {
+    CAPTURE(c.what);
+    CHECK(tex.find(latex_text(c.what) + " & " + latex_text(c.criterion) + " & " + latex_text(c.measured) + " & \\textbf{" +
+                   latex_text(c.verdict) + "} \\\\") != std::string::npos);
+  }
+  CHECK(tex.find(latex_text(ablations[0].choice)) != std::string::npos);
+  fs::remove_all(root);
+}
