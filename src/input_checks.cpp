@@ -30,6 +30,9 @@ void check_output_path(const std::string& option, const std::string& path, const
   struct stat out;
   const bool exists = ::stat(path.c_str(), &out) == 0;
   if (exists && S_ISDIR(out.st_mode)) throw ConfigError(named + " is a directory, not a file");
+  // The result is renamed over the target at the end: a device or pipe (/dev/null, say) would be
+  // replaced by a regular file, as root even /dev/null itself.
+  if (exists && !S_ISREG(out.st_mode)) throw ConfigError(named + " is not a regular file (a device or pipe?)");
   if (exists)
     for (const auto& input : inputs) {
       struct stat in;

@@ -131,6 +131,12 @@ TEST_CASE("--out that is a directory, an input, or in a missing directory: exit 
   CHECK(read_text(dir + "/a.csv") == a);
   CHECK(command("summarize --out " + dir + " " + dir + "/a.csv " + dir + "/b.csv") == 2);
   CHECK(command("summarize --out " + dir + "/mean.csv " + dir + "/a.csv " + dir + "/b.csv") == 0);
+
+  // A device or a pipe is refused: the rename at the end would replace it (as root, /dev/null).
+  CHECK(command("summarize --out /dev/null " + dir + "/a.csv " + dir + "/b.csv") == 2);
+  CHECK(err_has("--out /dev/null is not a regular file"));
+  CHECK(command("claims --results results --best CartPole-v1=n10-eta0.1 --out /dev/null") == 2);
+  CHECK(fs::is_character_file("/dev/null"));
   fs::remove_all(dir);
 }
 
