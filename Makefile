@@ -51,6 +51,7 @@ help:
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
+	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/"
 
@@ -233,6 +234,22 @@ final-values:
 	  micarl=$$($(MAKE_BINARY)) && $$micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
 	    --results results && echo "$$hashes" > results/final.sources; \
 	fi
+
+# paper/article.pdf, the replication article: its tables are regenerated from results/ into
+# paper/generated/ (never typed by hand); its figures are figures/*.pdf as `make figures` drew
+# them. Only this target needs TeX: it installs the Debian packages below when they are missing.
+TEX_PACKAGES := texlive-latex-recommended texlive-fonts-recommended latexmk
+.PHONY: paper
+paper: deps
+	@$(MAKE) --no-print-directory DEBIAN_PACKAGES="$(TEX_PACKAGES)" deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@mkdir -p paper/generated
+	$(BUILD)/micarl claims --results results --latex paper/generated/claims.tex \
+	  --best $(foreach e,$(ENVS),$e=$(BEST_$e)) --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
+	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
+	  --latex paper/generated/final.tex --results results
+	cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error -quiet article.tex
+	@echo "paper/article.pdf"
 
 # Proof that the stored results come from this code: stored runs run again and compared, every
 # column but `seconds` (tests/check_results.sh). A cheap sample by default; ALL=1 for every run.
