@@ -286,6 +286,16 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
   auto mean_final = [](const SeedCurves& c, const std::string& column) {
     return [&c, column](const std::vector<int>& d) { return mean_over(c, d, final_of(column)); };
   };
+  // MicaRL's mean of `fm` minus a baseline's mean of `fb` (groups 0 and 1 of the draw), and the
+  // two means on every stored seed, in words.
+  auto difference = [](const SeedCurves& m, PerSeed fm, const SeedCurves& b, PerSeed fb) {
+    return [&m, &b, fm, fb](const SeedDraw& d) { return mean_over(m, d[0], fm) - mean_over(b, d[1], fb); };
+  };
+  auto both = [](const SeedCurves& m, PerSeed fm, const SeedCurves& b, PerSeed fb, const std::string& name) {
+    return [&m, &b, fm, fb, name] {
+      return "MicaRL " + fmt(mean_of(per_seed(m, fm))) + ", " + name + " " + fmt(mean_of(per_seed(b, fb)));
+    };
+  };
 
   // C1 CartPole-v1.
   {
@@ -348,36 +358,23 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
     for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
       const std::string column = q.micarl_column;
       add("C2", env + ": MicaRL about as good as DQN" + q.words,
-           "(MicaRL's final reward - DQN's) / |DQN's| >= -10%", at_least(-0.1), {&m, &dqn},
-           [&m, &dqn, column](const SeedDraw& d) {
-             const double a = mean_over(m, d[0], final_of(column)), b = mean_over(dqn, d[1], final_of("eval_reward"));
-             return (a - b) / std::fabs(b);
-           },
-           "relative difference",
-           [&m, &dqn, column] {
-             return "MicaRL " + fmt(mean_of(per_seed(m, final_of(column)))) + ", DQN " +
-                    fmt(mean_of(per_seed(dqn, final_of("eval_reward"))));
-           });
+          "(MicaRL's final reward - DQN's) / |DQN's| >= -10%", at_least(-0.1), {&m, &dqn},
+          [&m, &dqn, column](const SeedDraw& d) {
+            const double a = mean_over(m, d[0], final_of(column)), b = mean_over(dqn, d[1], final_of("eval_reward"));
+            return (a - b) / std::fabs(b);
+          },
+          "relative difference", both(m, final_of(column), dqn, final_of("eval_reward"), "DQN"));
       add("C2", env + ": MicaRL clearly better than A2C" + q.words,
-           "MicaRL's final reward - A2C's > 0, with the whole interval", above(0), {&m, &a2c},
-           [&m, &a2c, column](const SeedDraw& d) {
-             return mean_over(m, d[0], final_of(column)) - mean_over(a2c, d[1], final_of("eval_reward"));
-           },
-           "difference",
-           [&m, &a2c, column] {
-             const Comparison c = compare_seeds(per_seed(m, final_of(column)), per_seed(a2c, final_of("eval_reward")));
-             return "P(MicaRL > A2C) " + fmt(c.improvement) + " " + fmt(c.improvement_interval);
-           });
+          "MicaRL's final reward - A2C's > 0, with the whole interval", above(0), {&m, &a2c},
+          difference(m, final_of(column), a2c, final_of("eval_reward")), "difference",
+          [&m, &a2c, column] {
+            const Comparison c = compare_seeds(per_seed(m, final_of(column)), per_seed(a2c, final_of("eval_reward")));
+            return "P(MicaRL > A2C) " + fmt(c.improvement) + " " + fmt(c.improvement_interval);
+          });
       add("C2", env + ": MicaRL oscillates less than DQN" + q.words,
-           "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - DQN's < 0", below(0), {&m, &dqn},
-           [&m, &dqn, column](const SeedDraw& d) {
-             return mean_over(m, d[0], oscillation(column)) - mean_over(dqn, d[1], oscillation("eval_reward"));
-           },
-           "difference",
-           [&m, &dqn, column] {
-             return "MicaRL " + fmt(mean_of(per_seed(m, oscillation(column)))) + ", DQN " +
-                    fmt(mean_of(per_seed(dqn, oscillation("eval_reward"))));
-           });
+          "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - DQN's < 0", below(0), {&m, &dqn},
+          difference(m, oscillation(column), dqn, oscillation("eval_reward")), "difference",
+          both(m, oscillation(column), dqn, oscillation("eval_reward"), "DQN"));
     }
     add("C2", env + ": a Bellman error persists as the network grows",
          "MicaRL's final loss / its mean loss over rows 11-20 >= 0.25", at_least(0.25), {&m},
