@@ -171,7 +171,7 @@ TEST_CASE("a second writer of the same result exits 2 at once; the first one's l
   fs::remove(out + ".checkpoint");
   CHECK(run_shell(kManyRows + " --out " + out + " 2>" + kErr) == 0);
   CHECK(read_lines(out).size() == 31u);
-  CHECK(leftovers(dir, {"run.csv", "pid"}) == "");
+  CHECK(leftovers(dir, {"run.csv", "run.provenance", "pid"}) == "");  // RESULT.provenance: src/provenance.hpp
   fs::remove_all(dir);
 }
 
