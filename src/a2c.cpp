@@ -149,10 +149,7 @@ void A2c::update() {
   policy_.forward(states_, policy_ws_);
   if (!policy_ws_.output().allFinite()) throw Divergence("a2c: non-finite policy logits after the update at step " + std::to_string(steps_));
   log_softmax_columns(policy_ws_.output(), new_log_probs_);
-  window_entropy_ += mean_normalized_entropy(new_log_probs_);
-  window_kl_ += mean_kl(new_log_probs_, old_log_probs_);
-  window_loss_ += critic_error;
-  ++window_updates_;
+  window_.add(critic_error, mean_normalized_entropy(new_log_probs_), mean_kl(new_log_probs_, old_log_probs_));
   ++updates_;
 }
 
@@ -160,17 +157,6 @@ void A2c::act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observatio
   policy_.forward(observations, eval_ws_);
   const auto logits = eval_ws_.output();
   for (Eigen::Index j = 0; j < logits.cols(); ++j) actions[j] = sample(logits.col(j), evaluation_action_rng_);
-}
-
-RunRow A2c::take_window() {
-  RunRow row;
-  const bool any = window_updates_ > 0;
-  row.loss = any ? window_loss_ / window_updates_ : 0.0;
-  row.entropy = any ? window_entropy_ / window_updates_ : kNotApplicable;
-  row.kl = any ? window_kl_ / window_updates_ : kNotApplicable;
-  window_loss_ = window_entropy_ = window_kl_ = 0;
-  window_updates_ = 0;
-  return row;
 }
 
 // ---- the `train --algo a2c` entry ----

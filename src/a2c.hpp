@@ -46,8 +46,9 @@ class A2c {
   // Actions sampled from the policy, one per column (the evaluation policy).
   void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions);
   Rng& evaluation_rng() { return evaluation_rng_; }
-  // loss: mean critic squared error; entropy, kl: the policy after vs before each update, on its states.
-  RunRow take_window();
+  // loss: mean critic squared error; entropy, kl: the policy after vs before each update, on its
+  // states; the _last columns: the window's last update's.
+  RunRow take_window() { return window_.take(); }
   double training_reward() const { return returns_.mean(); }
   long hidden_units() const { return policy_.hidden_units() + value_.hidden_units(); }
 
@@ -87,8 +88,7 @@ class A2c {
   std::vector<double> probabilities_;
   int filled_ = 0;
   long steps_ = 0, updates_ = 0;
-  double window_loss_ = 0, window_entropy_ = 0, window_kl_ = 0;
-  long window_updates_ = 0;
+  UpdateWindow window_;
 };
 
 Algorithm a2c_algorithm();

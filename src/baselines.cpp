@@ -27,6 +27,20 @@ std::vector<int> parse_layer_sizes(const std::string& text, const std::string& o
   return sizes;
 }
 
+RunRow UpdateWindow::take() {
+  RunRow row;
+  const bool any = updates_ > 0;
+  row.loss = any ? loss_sum_ / updates_ : 0.0;
+  row.entropy = any ? entropy_sum_ / updates_ : kNotApplicable;
+  row.kl = any ? kl_sum_ / updates_ : kNotApplicable;
+  // The last update's values, not averaged; without an update, what the means write.
+  row.loss_last = any ? loss_last_ : row.loss;
+  row.entropy_last = any ? entropy_last_ : row.entropy;
+  row.kl_last = any ? kl_last_ : row.kl;
+  *this = UpdateWindow();
+  return row;
+}
+
 void add_schedule_options(po::options_description& o) {
   o.add_options()
       ("steps", po::value<long>()->default_value(1'000'000), "environment steps in all (a multiple of --row-steps)")

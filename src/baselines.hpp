@@ -53,6 +53,35 @@ class Optimizer {
   Adam adam_state_;
 };
 
+// The updates of one results row's window: their sums, for the window means (columns loss,
+// entropy, kl), and the last one's values (loss_last, entropy_last, kl_last), the quantity rlberry
+// logged (DQN: every gradient step's loss; A2C: the last update before each evaluation) and the
+// paper plotted. A window without an update writes loss 0 and entropy and kl nan, in both.
+class UpdateWindow {
+ public:
+  // One update: its loss, and the new policy's mean normalised entropy and KL (nan for DQN).
+  void add(double loss, double entropy = kNotApplicable, double kl = kNotApplicable) {
+    loss_sum_ += loss;
+    entropy_sum_ += entropy;
+    kl_sum_ += kl;
+    loss_last_ = loss;
+    entropy_last_ = entropy;
+    kl_last_ = kl;
+    ++updates_;
+  }
+  // The row's loss, entropy and kl columns and their _last versions; the window is then empty.
+  RunRow take();
+
+  // Checkpoints (src/baselines_checkpoint.cpp).
+  void save(CheckpointWriter& out) const;
+  void load(CheckpointReader& in);
+
+ private:
+  double loss_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0;
+  double loss_last_ = 0, entropy_last_ = 0, kl_last_ = 0;
+  long updates_ = 0;
+};
+
 // How a baseline run is cut into rows and evaluated.
 struct BaselineSchedule {
   long steps = 1'000'000;      // environment steps in all
@@ -71,14 +100,14 @@ OptimizerSettings read_optimizer(const po::variables_map& vm);
 //   void step();                                     one environment step and its updates
 //   void act_for_evaluation(observations, actions);  the evaluation policy on a batch
 //   Rng& evaluation_rng();                           resets of the evaluation episodes
-//   RunRow take_window();                            loss/entropy/kl of the window, then resets them
+//   RunRow take_window();                            its UpdateWindow's row, then an empty window
 //   double training_reward() const;  long hidden_units() const;  long total_steps() const;
 //   void save(CheckpointWriter&);  void load(CheckpointReader&);   the state between rows
 // After each row the run's checkpoint is replaced; a run of the same command resumes from it.
 template <class Agent>
 void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec& spec) {
   const std::string label = spec.algo + " " + spec.env_id + " seed " + std::to_string(spec.seed);
-  RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet);
+  RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet, nullptr, RunSchema::baseline);
   const RunCheckpoint checkpoint(spec.out, spec.settings);
   if (auto saved = checkpoint.load()) {
     log.resume(*saved);

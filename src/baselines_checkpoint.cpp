@@ -1,7 +1,7 @@
 // The baselines' state between two rows, for checkpoints (src/checkpoint.hpp): networks,
 // optimizer moments, random streams, the environment, the replay memory (DQN) or the batch
-// being filled (A2C), the episode returns and the window's sums. Workspaces are not saved:
-// every forward pass rewrites them.
+// being filled (A2C), the episode returns and the window's sums and last update. Workspaces are
+// not saved: every forward pass rewrites them.
 #include "a2c.hpp"
 #include "checkpoint.hpp"
 #include "dqn.hpp"
@@ -44,11 +44,20 @@ void load_optimizer(CheckpointReader& in, Optimizer& optimizer) {
   optimizer.adam().restore(m, v, static_cast<long>(in.get_value<std::int64_t>()));
 }
 
+void UpdateWindow::save(CheckpointWriter& out) const {
+  for (double x : {loss_sum_, entropy_sum_, kl_sum_, loss_last_, entropy_last_, kl_last_}) out.put_value(x);
+  out.put_value<std::int64_t>(updates_);
+}
+
+void UpdateWindow::load(CheckpointReader& in) {
+  for (double* x : {&loss_sum_, &entropy_sum_, &kl_sum_, &loss_last_, &entropy_last_, &kl_last_}) *x = in.get_value<double>();
+  updates_ = static_cast<long>(in.get_value<std::int64_t>());
+}
+
 void Dqn::save(CheckpointWriter& out) {
   out.put_value<std::int64_t>(steps_);
   out.put_value<std::int64_t>(updates_);
-  out.put_value(window_loss_);
-  out.put_value<std::int64_t>(window_updates_);
+  window_.save(out);
   out.put_environment(*env_);
   for (const Rng* rng : {&env_rng_, &init_rng_, &action_rng_, &sample_rng_, &evaluation_rng_}) out.put_rng(*rng);
   out.put_matrix(online_.parameters());
@@ -68,8 +77,7 @@ void Dqn::save(CheckpointWriter& out) {
 void Dqn::load(CheckpointReader& in) {
   steps_ = static_cast<long>(in.get_value<std::int64_t>());
   updates_ = static_cast<long>(in.get_value<std::int64_t>());
-  window_loss_ = in.get_value<double>();
-  window_updates_ = static_cast<long>(in.get_value<std::int64_t>());
+  window_.load(in);
   in.get_environment(*env_);
   for (Rng* rng : {&env_rng_, &init_rng_, &action_rng_, &sample_rng_, &evaluation_rng_}) in.get_rng(*rng);
   load_parameters(in, online_);
@@ -93,8 +101,7 @@ void A2c::save(CheckpointWriter& out) {
   out.put_value<std::int64_t>(steps_);
   out.put_value<std::int64_t>(updates_);
   out.put_value<std::int32_t>(filled_);
-  for (double x : {window_loss_, window_entropy_, window_kl_}) out.put_value(x);
-  out.put_value<std::int64_t>(window_updates_);
+  window_.save(out);
   out.put_environment(*env_);
   for (const Rng* rng : {&env_rng_, &init_rng_, &action_rng_, &evaluation_rng_, &evaluation_action_rng_}) out.put_rng(*rng);
   out.put_matrix(policy_.parameters());
@@ -114,8 +121,7 @@ void A2c::load(CheckpointReader& in) {
   updates_ = static_cast<long>(in.get_value<std::int64_t>());
   filled_ = in.get_value<std::int32_t>();
   if (filled_ < 0 || filled_ >= settings_.batch_size) in.fail("a batch position out of range");
-  for (double* x : {&window_loss_, &window_entropy_, &window_kl_}) *x = in.get_value<double>();
-  window_updates_ = static_cast<long>(in.get_value<std::int64_t>());
+  window_.load(in);
   in.get_environment(*env_);
   for (Rng* rng : {&env_rng_, &init_rng_, &action_rng_, &evaluation_rng_, &evaluation_action_rng_}) in.get_rng(*rng);
   load_parameters(in, policy_);

@@ -105,8 +105,7 @@ void Dqn::gradient_step() {
   optimizer_.step(online_.parameters(), grad_);
   // 5. Soft target update.
   soft_update(target_, online_, settings_.tau);
-  window_loss_ += loss;
-  ++window_updates_;
+  window_.add(loss);
   ++updates_;
 }
 
@@ -119,16 +118,6 @@ void Dqn::act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observatio
     q.col(j).maxCoeff(&best);
     actions[j] = static_cast<int>(best);
   }
-}
-
-RunRow Dqn::take_window() {
-  RunRow row;
-  row.loss = window_updates_ ? window_loss_ / window_updates_ : 0.0;
-  row.entropy = kNotApplicable;
-  row.kl = kNotApplicable;
-  window_loss_ = 0;
-  window_updates_ = 0;
-  return row;
 }
 
 // ---- the `train --algo dqn` entry ----

@@ -53,7 +53,8 @@ class Dqn {
   // Greedy actions of the online network, one per column (the evaluation policy).
   void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions);
   Rng& evaluation_rng() { return evaluation_rng_; }
-  RunRow take_window();  // loss: mean TD loss of the window's gradient steps (0 if none)
+  // loss: mean TD loss of the window's gradient steps (0 if none); loss_last: the last one's.
+  RunRow take_window() { return window_.take(); }
   double training_reward() const { return returns_.mean(); }
   long hidden_units() const { return online_.hidden_units(); }
 
@@ -85,8 +86,7 @@ class Dqn {
   Eigen::VectorXf observation_, next_observation_, targets_, grad_;
   Eigen::MatrixXf output_grad_;
   long steps_ = 0, updates_ = 0;
-  double window_loss_ = 0;
-  long window_updates_ = 0;
+  UpdateWindow window_;
 };
 
 Algorithm dqn_algorithm();

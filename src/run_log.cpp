@@ -30,14 +30,18 @@ std::string csv_number(double x) {
   return buf;
 }
 
-const char* RunLog::header() { return "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"; }
+std::string RunLog::header(RunSchema schema) {
+  const std::string columns = "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds";
+  return schema == RunSchema::baseline ? columns + ",loss_last,entropy_last,kl_last" : columns;
+}
 
-RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet, std::function<double(long)> row_cost)
-    : path_(std::move(path)), label_(std::move(label)), total_rows_(total_rows), quiet_(quiet),
+RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet, std::function<double(long)> row_cost,
+               RunSchema schema)
+    : path_(std::move(path)), label_(std::move(label)), total_rows_(total_rows), quiet_(quiet), schema_(schema),
       row_cost_(row_cost ? std::move(row_cost) : [](long) { return 1.0; }), start_(std::chrono::steady_clock::now()) {
   if (path_.empty()) return;
   file_ = std::make_unique<OutputFile>(path_);
-  file_->write(std::string(header()) + "\n");
+  file_->write(header(schema_) + "\n");
 }
 
 RunLog::~RunLog() = default;  // an unfinished run removes its temporary; FILE stays as it was
@@ -75,19 +79,25 @@ double RunLog::eta_seconds(double elapsed, long rows_done, long total_rows, cons
 void RunLog::add(const RunRow& row) {
   const double seconds = elapsed_seconds();
   // A diverging run stops here: a NaN or Inf loss, or an infinite figure. (NaN elsewhere means
-  // "not applicable": entropy and kl for DQN, reward before any episode has completed.)
+  // "not applicable": entropy and kl for DQN, the _last columns for MicaRL, reward before any
+  // episode has completed.)
   if (!std::isfinite(row.loss) || std::isinf(row.reward) || std::isinf(row.eval_reward) ||
-      std::isinf(row.entropy) || std::isinf(row.kl))
+      std::isinf(row.entropy) || std::isinf(row.kl) || std::isinf(row.loss_last) || std::isinf(row.entropy_last) ||
+      std::isinf(row.kl_last))
     throw Divergence(label_ + ": diverged at row " + std::to_string(row.iteration) + " (loss " +
                      std::to_string(row.loss) + ", reward " + std::to_string(row.reward) + ")");
   if (file_) {
     std::string line = std::to_string(row.iteration) + "," + std::to_string(row.steps) + ",";
     for (double x : {row.reward, row.eval_reward, row.loss, row.entropy, row.kl}) line += csv_number(x) + ",";
     char tail[64];
-    std::snprintf(tail, sizeof tail, "%ld,%.3f\n", row.hidden, seconds);
-    file_->write(line + tail);
+    std::snprintf(tail, sizeof tail, "%ld,%.3f", row.hidden, seconds);
+    line += tail;
+    if (schema_ == RunSchema::baseline)
+      for (double x : {row.loss_last, row.entropy_last, row.kl_last}) line += "," + csv_number(x);
+    line += "\n";
+    file_->write(line);
     file_->flush();
-    written_ += line + tail;
+    written_ += line;
   }
   ++rows_;
   if (!quiet_) {

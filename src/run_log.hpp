@@ -1,10 +1,12 @@
 // The results file of one training run, shared by every algorithm.
 //
 // One CSV row per iteration (MicaRL) or per 10 000 steps (baselines), with a header that
-// pandas, gnuplot and spreadsheets read directly. Rows are written to a temporary beside FILE as
-// they come (an OutputFile: every write checked) and the file is renamed to FILE only when the run
-// is complete, so a file under its final name is always a finished run and an interrupted or
-// failed run never overwrites a stored result.
+// pandas, gnuplot and spreadsheets read directly. The baselines' files have three more columns
+// after `seconds`: loss_last, entropy_last and kl_last, the values of the window's last update
+// (what rlberry logged and the paper plotted), beside the window means loss, entropy and kl.
+// Rows are written to a temporary beside FILE as they come (an OutputFile: every write checked)
+// and the file is renamed to FILE only when the run is complete, so a file under its final name
+// is always a finished run and an interrupted or failed run never overwrites a stored result.
 #pragma once
 #include <chrono>
 #include <functional>
@@ -29,7 +31,14 @@ struct RunRow {
   double entropy = kNotApplicable;      // mean normalised policy entropy (0..1)
   double kl = kNotApplicable;           // mean KL(new || old) between successive policies
   long hidden = 0;          // hidden units of the network
+  // Baselines only: loss, entropy and kl of the window's last update (not written for MicaRL).
+  double loss_last = kNotApplicable, entropy_last = kNotApplicable, kl_last = kNotApplicable;
 };
+
+// The columns of a results file. MicaRL's nine (iteration, ..., hidden, seconds; the baselines'
+// files written before issue 9 have them too); the baselines', the same and then loss_last,
+// entropy_last, kl_last.
+enum class RunSchema { micarl, baseline };
 
 // Thrown when a run produces NaN or Inf: the run stops and nothing is stored.
 struct Divergence : std::runtime_error {
@@ -43,9 +52,9 @@ class RunLog {
  public:
   // `label` prefixes the progress lines; `total_rows` and `row_cost` give the ETA: row_cost(k) is
   // the relative work of row k (1-based; default: all rows alike; MicaRL's rows grow with the
-  // network). An empty path logs nowhere.
+  // network). `schema` says which columns are written. An empty path logs nowhere.
   RunLog(std::string path, std::string label, long total_rows, bool quiet = false,
-         std::function<double(long)> row_cost = nullptr);
+         std::function<double(long)> row_cost = nullptr, RunSchema schema = RunSchema::micarl);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
@@ -67,12 +76,13 @@ class RunLog {
   // Seconds left after `rows_done` of `total_rows` rows took `elapsed`, the rows to come weighed
   // by their cost relative to the rows done.
   static double eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost);
-  static const char* header();
+  static std::string header(RunSchema schema = RunSchema::micarl);
 
  private:
   std::string path_, label_;
   long total_rows_;
   bool quiet_;
+  RunSchema schema_;
   std::function<double(long)> row_cost_;
   std::unique_ptr<OutputFile> file_;
   std::chrono::steady_clock::time_point start_;

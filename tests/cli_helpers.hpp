@@ -3,6 +3,7 @@
 #pragma once
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -39,12 +40,6 @@ inline std::vector<std::string> read_lines(const std::string& path) {
   return out;
 }
 
-// A results file without its last column (seconds, the one figure that is not deterministic).
-inline std::string without_seconds(const std::string& path) {
-  std::string out;
-  for (const auto& line : read_lines(path)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
 
 // True while process `pid` runs (a zombie, dead but not yet reaped, counts as ended).
 inline bool process_alive(long pid) {
@@ -58,6 +53,24 @@ inline std::vector<std::string> split_fields(const std::string& line) {
   std::stringstream in(line);
   for (std::string x; std::getline(in, x, ',');) f.push_back(x);
   return f;
+}
+
+// A results file without its `seconds` column (the one figure that is not deterministic; the last
+// but three in the baselines' files).
+inline std::string without_seconds(const std::string& path) {
+  const auto lines = read_lines(path);
+  if (lines.empty()) return "";
+  const auto header = split_fields(lines[0]);
+  const std::size_t seconds = std::find(header.begin(), header.end(), "seconds") - header.begin();
+  std::string out;
+  for (const auto& line : lines) {
+    const auto fields = split_fields(line);
+    std::string kept;
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      if (k != seconds) kept += (kept.empty() ? "" : ",") + fields[k];
+    out += kept + "\n";
+  }
+  return out;
 }
 
 }  // namespace micarl::testing

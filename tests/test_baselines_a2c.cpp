@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "a2c.hpp"
 #include "policy_stats.hpp"
@@ -124,6 +125,41 @@ TEST_CASE("A2C update: one every batch, entropy and KL of the policy after vs be
   discounted_returns(ones.data(), a2c.batch_dones().data(), 50, 0.99, expected.data());
   CHECK((a2c.batch_returns() - expected).cwiseAbs().maxCoeff() < 1e-5f);
   CHECK(a2c.batch_returns()[49] == doctest::Approx(1.0));
+}
+
+TEST_CASE("A2C's _last columns: the window's last update, not the window mean nor the first update") {
+  A2cSettings s;
+  s.batch_size = 20;
+  // One run three times over (take_window changes nothing else): one window of three updates,
+  // windows of one and two, windows of two and one. A window of one update has its values as means.
+  A2c three("CartPole-v1", s, 6), one_two("CartPole-v1", s, 6), two_one("CartPole-v1", s, 6);
+  const auto window = [](A2c& a2c, int updates) {
+    for (int t = 0; t < updates * 20; ++t) a2c.step();
+    return a2c.take_window();
+  };
+  const RunRow row = window(three, 3), first = window(one_two, 1), middle_mean = window(one_two, 2);
+  window(two_one, 2);
+  const RunRow last = window(two_one, 1);
+  CHECK(row.loss_last == last.loss);
+  CHECK(row.entropy_last == last.entropy);
+  CHECK(row.kl_last == last.kl);
+  CHECK(row.loss == doctest::Approx((first.loss + 2 * middle_mean.loss) / 3).epsilon(1e-12));
+  CHECK(row.entropy == doctest::Approx((first.entropy + 2 * middle_mean.entropy) / 3).epsilon(1e-12));
+  // Not the window mean, not the first update (these differ by more than rounding).
+  using Triple = std::tuple<double, double, double>;  // last, window mean, first update
+  for (const auto& [last_value, mean, first_value] : {Triple{row.loss_last, row.loss, first.loss},
+                                                      Triple{row.entropy_last, row.entropy, first.entropy},
+                                                      Triple{row.kl_last, row.kl, first.kl}}) {
+    CHECK(std::abs(last_value - mean) > 1e-6 * std::abs(last_value));
+    CHECK(std::abs(last_value - first_value) > 1e-6 * std::abs(last_value));
+  }
+  // A window of one update: the _last columns equal the means; without an update: loss 0, the rest nan.
+  CHECK(last.loss_last == last.loss);
+  CHECK(last.kl_last == last.kl);
+  const RunRow empty = three.take_window();
+  CHECK(empty.loss_last == 0);
+  CHECK(std::isnan(empty.entropy_last));
+  CHECK(std::isnan(empty.kl_last));
 }
 
 TEST_CASE("A2C defaults are the authors' settings") {

@@ -33,10 +33,10 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
     REQUIRE(run(algo + " --seed 4 --out build/test_bl_c.csv") == 0);
     const auto rows = read_lines("build/test_bl_a.csv");
     REQUIRE(rows.size() == (dqn ? 4u : 5u));
-    CHECK(rows[0] == micarl::RunLog::header());
+    CHECK(rows[0] == micarl::RunLog::header(micarl::RunSchema::baseline));
     for (std::size_t r = 1; r < rows.size(); ++r) {
       const auto f = split_fields(rows[r]);
-      REQUIRE(f.size() == 9);
+      REQUIRE(f.size() == 12);
       CHECK(f[0] == std::to_string(r));
       CHECK(f[1] == std::to_string(r * 1000));
       CHECK(f[3] != "nan");  // two evaluations per row
@@ -45,11 +45,37 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
       CHECK(f[6] == (dqn ? "nan" : f[6]));
       if (!dqn) CHECK(std::stod(f[5]) > 0);
       CHECK(f[7] == (dqn ? "128" : "256"));
+      CHECK(f[9] != f[4]);  // the last update's loss, not the window mean
+      CHECK(f[10] == (dqn ? "nan" : f[10]));
+      CHECK(f[11] == (dqn ? "nan" : f[11]));
+      if (!dqn) CHECK(f[10] != f[5]);
     }
     CHECK(without_seconds("build/test_bl_a.csv") == without_seconds("build/test_bl_b.csv"));
     CHECK(without_seconds("build/test_bl_a.csv") != without_seconds("build/test_bl_c.csv"));
   }
   for (const char* f : {"build/test_bl_a.csv", "build/test_bl_b.csv", "build/test_bl_c.csv"}) std::remove(f);
+}
+
+TEST_CASE("the _last columns: the means' value in a window of one update, and in one without") {
+  // A2C: one update per 200-step row. DQN: one gradient step per 500-step row, none in the first.
+  for (const std::string algo : {"--algo a2c --env CartPole-v1 --steps 1000 --row-steps 200",
+                                  "--algo dqn --env CartPole-v1 --steps 2000 --row-steps 500 --learning-starts 500 "
+                                  "--train-interval 500 --gradient-steps 1"}) {
+    CAPTURE(algo);
+    REQUIRE(run(algo + " --eval-interval 100 --eval-episodes 1 --quiet --seed 2 --out build/test_bl_last.csv") == 0);
+    const auto rows = read_lines("build/test_bl_last.csv");
+    REQUIRE(rows.size() == (algo.find("a2c") != std::string::npos ? 6u : 5u));
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const auto f = split_fields(rows[r]);
+      REQUIRE(f.size() == 12);
+      CAPTURE(rows[r]);
+      CHECK(f[9] == f[4]);
+      CHECK(f[10] == f[5]);
+      CHECK(f[11] == f[6]);
+    }
+    if (algo.find("dqn") != std::string::npos) CHECK(split_fields(rows[1])[9] == "0");  // no gradient step yet
+  }
+  std::remove("build/test_bl_last.csv");
 }
 
 TEST_CASE("baseline options come from an INI file too; the command line wins; unknown keys are errors") {

@@ -2,10 +2,39 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "dqn.hpp"
 
 using namespace micarl;
+
+namespace {
+
+// Settings under which every minibatch is 200 copies of the last transition (a replay memory of
+// one) and nothing updates but gradient_step().
+DqnSettings one_transition() {
+  DqnSettings s;
+  s.learning_starts = 1'000'000;  // no automatic updates
+  s.buffer_size = 1;
+  return s;
+}
+
+// Q(s, a) of the online network on that transition, and its target r + 0.99 (1 - done) max_a
+// Q_target(s', a): the loss the next gradient step must report is (q - y)^2.
+struct QAndTarget {
+  double q, y;
+};
+QAndTarget q_and_target(Dqn& dqn) {
+  const TransitionBuffer& b = dqn.buffer();
+  const int i = b.last_index();
+  MlpWorkspace ws;
+  dqn.target().forward(b.next_state(i), ws);
+  const double y = b.reward(i) + 0.99 * (1 - b.done(i)) * ws.output().col(0).maxCoeff();
+  dqn.online().forward(b.state(i), ws);
+  return {ws.output()(b.action(i), 0), y};
+}
+
+}  // namespace
 
 TEST_CASE("DQN epsilon: 1.0 -> 0.1 linearly over the first 20 000 steps counted from 0") {
   const DqnSettings s;
@@ -98,24 +127,15 @@ TEST_CASE("DQN stores a truncated and a terminated step both as done, with the f
 }
 
 TEST_CASE("DQN target network: its own random init, then a soft update of tau 0.005 after every gradient step") {
-  DqnSettings s;
-  s.learning_starts = 1'000'000;  // no automatic updates
-  s.buffer_size = 1;              // every minibatch is 200 copies of the last transition
-  Dqn dqn("CartPole-v1", s, 3);
+  Dqn dqn("CartPole-v1", one_transition(), 3);
   const Eigen::VectorXf online0 = dqn.online().parameters(), target0 = dqn.target().parameters();
   CHECK((online0 - target0).cwiseAbs().maxCoeff() > 0.05f);  // not a copy
   for (int l = 0; l < dqn.target().layers(); ++l)
     CHECK(dqn.target().weight(l).cwiseAbs().maxCoeff() <= 1 / std::sqrt(double(dqn.target().sizes()[l])));
 
   dqn.step();
-  const TransitionBuffer& b = dqn.buffer();
-  const int i = b.last_index();
   // The loss the gradient step must report: (Q(s, a) - y)^2 (mean squared error, no 1/2).
-  MlpWorkspace ws;
-  dqn.target().forward(b.next_state(i), ws);
-  const double y = b.reward(i) + 0.99 * (1 - b.done(i)) * ws.output().col(0).maxCoeff();
-  dqn.online().forward(b.state(i), ws);
-  const double q = ws.output()(b.action(i), 0);
+  const auto [q, y] = q_and_target(dqn);
 
   dqn.gradient_step();
   const RunRow row = dqn.take_window();
@@ -126,9 +146,31 @@ TEST_CASE("DQN target network: its own random init, then a soft update of tau 0.
   CHECK((dqn.target().parameters() - expected).cwiseAbs().maxCoeff() < 1e-6f);
 
   // The step moved Q(s, a) towards y (one RMSprop step, about lr per weight).
-  dqn.online().forward(b.state(i), ws);
-  const double q1 = ws.output()(b.action(i), 0);
-  CHECK(std::abs(q1 - y) < std::abs(q - y));
+  CHECK(std::abs(q_and_target(dqn).q - y) < std::abs(q - y));
+}
+
+TEST_CASE("DQN loss_last: the TD loss of the window's last gradient step, not their mean nor the first") {
+  Dqn dqn("CartPole-v1", one_transition(), 5);
+  dqn.step();
+  std::vector<double> losses;  // each gradient step's loss, computed here before it
+  for (int k = 0; k < 4; ++k) {
+    const auto [q, y] = q_and_target(dqn);
+    losses.push_back((q - y) * (q - y));
+    dqn.gradient_step();
+  }
+  const RunRow row = dqn.take_window();
+  CHECK(row.loss_last == doctest::Approx(losses[3]).epsilon(1e-5));
+  CHECK(row.loss == doctest::Approx((losses[0] + losses[1] + losses[2] + losses[3]) / 4).epsilon(1e-5));
+  // The three differ by far more than the tolerance: the test tells them apart.
+  CHECK(std::abs(losses[3] - row.loss) > 1e-3 * losses[3]);
+  CHECK(std::abs(losses[3] - losses[0]) > 1e-3 * losses[3]);
+  CHECK(std::isnan(row.entropy_last));
+  CHECK(std::isnan(row.kl_last));
+  // A window without a gradient step: loss_last is 0, as loss is.
+  const RunRow empty = dqn.take_window();
+  CHECK(empty.loss == 0);
+  CHECK(empty.loss_last == 0);
+  CHECK(std::isnan(empty.entropy_last));
 }
 
 TEST_CASE("DQN TD loss is the mean squared error (no 1/2) and its gradient matches finite differences") {

@@ -1,16 +1,21 @@
 // A killed run loses at most one row (issue 8): kill -9 at random rows, resume with the same
 // command, and the results file has exactly the bytes of an uninterrupted run (seconds aside).
-// A checkpoint of another command or binary, or a damaged one, is refused with exit 2.
+// A checkpoint of another command or binary, or a damaged one, is refused with exit 2. The
+// baselines' window (its sums and last update) survives a checkpoint taken inside it.
 #include <doctest/doctest.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 
+#include "a2c.hpp"
+#include "checkpoint.hpp"
 #include "cli_helpers.hpp"
+#include "dqn.hpp"
 
 namespace fs = std::filesystem;
 using namespace micarl::testing;
@@ -86,6 +91,46 @@ TEST_CASE("dqn and a2c: killed at random rows and resumed, the same bytes") {
                "--algo a2c --env Acrobot-v1 --steps 8800 --row-steps 550 --eval-interval 550 --eval-episodes 1 "
                "--optimizer adam --seed 3",
                16, 3);
+}
+
+namespace {
+
+// x and y are the same double (NaN included).
+bool same(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+
+// The window's sums and last update are in a baseline's checkpoint: `agent` is saved mid-window,
+// just after an update, restored into an agent of another seed, and both write the same row then
+// and one window later. (The trainer checkpoints at row boundaries, where the window is empty, so
+// the kill tests above cannot tell a field missing here.)
+template <class Agent, class Settings>
+void check_window_restored(const Settings& settings, int steps, int window) {
+  Agent agent("CartPole-v1", settings, 7), restored("CartPole-v1", settings, 8);
+  for (int t = 0; t < steps; ++t) agent.step();
+  micarl::CheckpointWriter out;
+  agent.save(out);
+  micarl::CheckpointReader in("in memory", out.bytes(), 0);
+  restored.load(in);
+  for (int k = 0; k < 2; ++k) {
+    const micarl::RunRow a = agent.take_window(), b = restored.take_window();
+    CAPTURE(k);
+    CHECK(a.loss_last != 0);  // the window has updates: a last-update field left out would read 0
+    using Pair = std::pair<double, double>;
+    for (const auto& [x, y] : {Pair{a.loss, b.loss}, Pair{a.entropy, b.entropy}, Pair{a.kl, b.kl}, Pair{a.loss_last, b.loss_last},
+                               Pair{a.entropy_last, b.entropy_last}, Pair{a.kl_last, b.kl_last}})
+      CHECK(same(x, y));
+    for (int t = 0; t < window; ++t) agent.step(), restored.step();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("dqn and a2c checkpoints hold the window's sums and its last update") {
+  micarl::DqnSettings dqn;
+  dqn.learning_starts = 100;
+  check_window_restored<micarl::Dqn>(dqn, 150, 50);  // saved after the gradient steps of step 150
+  micarl::A2cSettings a2c;
+  a2c.batch_size = 20;
+  check_window_restored<micarl::A2c>(a2c, 60, 60);  // saved just after the third update
 }
 
 TEST_CASE("a checkpoint of another command, another binary or a damaged one is refused with exit 2") {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli_helpers.hpp"
+#include "provenance.hpp"
 #include "run_log.hpp"
 
 using namespace micarl;
@@ -15,6 +16,8 @@ using namespace micarl;
 namespace {
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 std::string temporary(const std::string& path) { return path + ".partial." + std::to_string(getpid()); }
+// Row 1 after 10 steps: reward 9.5, no evaluation, loss 0.25; the rest as RunRow leaves it.
+RunRow first_row() { return RunRow{1, 10, 9.5, kNotApplicable, 0.25}; }
 }  // namespace
 
 TEST_CASE("a results file appears under its name only when the run is complete") {
@@ -22,12 +25,7 @@ TEST_CASE("a results file appears under its name only when the run is complete")
   std::remove(path.c_str());
   {
     RunLog log(path, "test", 2, /*quiet=*/true);
-    RunRow row;
-    row.iteration = 1;
-    row.steps = 10;
-    row.reward = 9.5;
-    row.loss = 0.25;
-    log.add(row);
+    log.add(first_row());
     CHECK_FALSE(exists(path));
     CHECK(exists(temporary(path)));
     CHECK(exists(path + ".lock"));
@@ -41,6 +39,30 @@ TEST_CASE("a results file appears under its name only when the run is complete")
   std::remove(path.c_str());
 }
 
+TEST_CASE("MicaRL's nine columns; the baselines' add the window's last update after seconds") {
+  CHECK(RunLog::header() == "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds");
+  CHECK(RunLog::header(RunSchema::baseline) == RunLog::header() + ",loss_last,entropy_last,kl_last");
+  const std::string path = "build/test_run_log_baseline.csv";
+  {
+    RunLog log(path, "test", 1, true, nullptr, RunSchema::baseline);
+    RunRow row = first_row();
+    row.entropy = 0.5;
+    row.kl = 0.125;
+    row.loss_last = 0.75;
+    row.kl_last = 0.0625;  // entropy_last: nan
+    log.add(row);
+    log.finish();
+  }
+  const auto lines = micarl::testing::read_lines(path);
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0] == RunLog::header(RunSchema::baseline));
+  CHECK(lines[1].rfind("1,10,9.5,nan,0.25,0.5,0.125,0,", 0) == 0);
+  CHECK(lines[1].substr(lines[1].size() - 16) == ",0.75,nan,0.0625");
+  CHECK(micarl::testing::split_fields(lines[1]).size() == 12);
+  std::remove(path.c_str());
+  std::remove(provenance_path(path).c_str());
+}
+
 TEST_CASE("a diverging row stops the run and leaves a stored result untouched") {
   const std::string path = "build/test_run_log_kept.csv";
   { std::ofstream(path) << "stored\n"; }
@@ -52,6 +74,9 @@ TEST_CASE("a diverging row stops the run and leaves a stored result untouched") 
     CHECK_THROWS_AS(log.add(row), Divergence);
     row.loss = 1;
     row.reward = INFINITY;
+    CHECK_THROWS_AS(log.add(row), Divergence);
+    row.reward = 1;
+    row.loss_last = INFINITY;
     CHECK_THROWS_AS(log.add(row), Divergence);
   }
   CHECK(micarl::testing::read_text(path) == "stored\n");
