@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "input_checks.hpp"
 #include "output_file.hpp"
@@ -30,6 +31,35 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 [[noreturn]] void fail(const std::string& path, long line, const std::string& what) {
   throw ResultsFileError(path + ":" + std::to_string(line) + ": " + what);
+}
+
+std::string joined(const std::vector<std::string>& columns) {
+  std::string text;
+  for (size_t k = 0; k < columns.size(); ++k) text += (k ? "," : "") + columns[k];
+  return text;
+}
+
+// The headers a file of this kind may have, each with what it is.
+std::vector<std::pair<std::string, std::string>> accepted_headers(ResultsKind kind) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (auto [schema, what] : {std::pair<RunSchema, const char*>{RunSchema::micarl, "MicaRL's (and the old baselines')"},
+                              {RunSchema::baseline, "the baselines'"}}) {
+    std::vector<std::string> columns = split_csv_line(RunLog::header(schema));
+    if (kind == ResultsKind::mean) columns = mean_columns(columns);
+    out.emplace_back(joined(columns), what);
+  }
+  return out;
+}
+
+// Refuses a header that is not one of `kind`'s, naming those that are.
+void check_header(const std::string& path, const std::string& header, ResultsKind kind) {
+  std::string expected;
+  for (const auto& [accepted, what] : accepted_headers(kind)) {
+    if (header == accepted) return;
+    expected += std::string(expected.empty() ? "" : " or ") + what + " '" + accepted + "'";
+  }
+  fail(path, 1, std::string("not the header of a ") + (kind == ResultsKind::mean ? "mean over runs" : "run") + ": '" +
+                    printable(header) + "' (expected " + expected + ")");
 }
 
 }  // namespace
@@ -60,7 +90,7 @@ bool parse_number(const std::string& f, double& x) {
   return *end == '\0' && errno != ERANGE && std::isfinite(x);
 }
 
-ResultsTable read_results(const std::string& path) {
+ResultsTable read_results(const std::string& path, ResultsKind kind) {
   struct stat info;
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw ResultsFileError(path + ": is a directory");
   std::ifstream in(path);
@@ -76,6 +106,7 @@ ResultsTable read_results(const std::string& path) {
   for (const auto& name : table.columns)
     if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
       fail(path, number, "bad column name '" + printable(name) + "' in the header");
+  check_header(path, line, kind);
   while (std::getline(in, line)) {
     ++number;
     // A run is written row by row: a last line without its newline is a run cut short.
@@ -94,15 +125,29 @@ ResultsTable read_results(const std::string& path) {
   }
   if (in.bad()) fail(path, number, std::string("read error: ") + std::strerror(errno));
   if (table.rows.empty()) fail(path, number, "no rows");
-  table.column("steps");
   return table;
+}
+
+std::vector<std::string> mean_columns(const std::vector<std::string>& run_columns) {
+  std::vector<std::string> out = {"iteration", "steps"};
+  for (const auto& name : run_columns) {
+    if (name == "iteration" || name == "steps") continue;
+    out.push_back(name + "_mean");
+    out.push_back(name + "_std");
+  }
+  out.push_back("runs");
+  return out;
 }
 
 ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
   if (runs.empty()) throw ResultsFileError("no results files to average");
   const ResultsTable& first = runs.front();
   for (const auto& run : runs) {
-    if (run.columns != first.columns) throw ResultsFileError(run.path + ": columns differ from " + first.path);
+    // A baseline run written before the _last columns cannot be averaged with a newer one.
+    if (run.columns != first.columns)
+      throw ResultsFileError(run.path + ": its columns '" + joined(run.columns) + "' differ from those of " + first.path +
+                             " '" + joined(first.columns) + "': runs with other columns cannot be averaged (run the "
+                             "older ones again)");
     if (run.rows.size() != first.rows.size())
       throw ResultsFileError(run.path + ": " + std::to_string(run.rows.size()) + " rows, " + first.path + " has " +
                              std::to_string(first.rows.size()));
@@ -111,15 +156,10 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
   ResultsTable out;
   out.path = "mean of " + std::to_string(runs.size()) + " runs";
   const int iteration = first.column("iteration"), steps = first.column("steps");
-  out.columns = {"iteration", "steps"};
-  std::vector<int> measured;
-  for (size_t k = 0; k < first.columns.size(); ++k) {
-    if (static_cast<int>(k) == iteration || static_cast<int>(k) == steps) continue;
-    measured.push_back(static_cast<int>(k));
-    out.columns.push_back(first.columns[k] + "_mean");
-    out.columns.push_back(first.columns[k] + "_std");
-  }
-  out.columns.push_back("runs");
+  out.columns = mean_columns(first.columns);
+  std::vector<int> measured;  // in the order of mean_columns()
+  for (size_t k = 0; k < first.columns.size(); ++k)
+    if (static_cast<int>(k) != iteration && static_cast<int>(k) != steps) measured.push_back(static_cast<int>(k));
   for (size_t r = 0; r < first.rows.size(); ++r) {
     std::vector<double> row = {first.rows[r][iteration], first.rows[r][steps]};
     for (int k : measured) {
@@ -145,9 +185,7 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
 }
 
 void write_results(const ResultsTable& table, const std::string& path) {
-  std::string text;
-  for (size_t k = 0; k < table.columns.size(); ++k) text += (k ? "," : "") + table.columns[k];
-  text += "\n";
+  std::string text = joined(table.columns) + "\n";
   for (const auto& row : table.rows) {
     for (size_t k = 0; k < row.size(); ++k) text += (k ? "," : "") + csv_number(row[k]);
     text += "\n";

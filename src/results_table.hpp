@@ -1,5 +1,5 @@
-// Reading stored results files back: a strict CSV reader for the RunLog schema, and the
-// mean and standard deviation over seeds that the figures draw.
+// Reading stored results files back: a strict CSV reader for the RunLog schemas (MicaRL's and
+// the baselines'), and the mean and standard deviation over seeds that the figures draw.
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -22,12 +22,21 @@ struct ResultsTable {
   std::vector<double> values(const std::string& name) const;
 };
 
-// Reads FILE; throws ResultsFileError("FILE:LINE: ...") for a missing file, a header that is
-// not RunLog's, a wrong column count or a field that is not a number.
-ResultsTable read_results(const std::string& path);
+// What a file holds: one run, with one of RunLog's headers (RunSchema: MicaRL's nine columns,
+// which the baselines' files written before issue 9 have too, or the baselines' twelve), or a
+// mean over runs, with the mean_columns() of one of those.
+enum class ResultsKind { run, mean };
 
-// Seeds of one configuration: every file must have the same steps column. Output columns are
-// iteration, steps, then NAME_mean and NAME_std for each measured column, and runs.
+// Reads FILE; throws ResultsFileError("FILE:LINE: ...") for a missing file, a header that is
+// not one of `kind`'s, a wrong column count or a field that is not a number.
+ResultsTable read_results(const std::string& path, ResultsKind kind = ResultsKind::run);
+
+// The columns of the mean of runs with these columns: iteration, steps, then NAME_mean and
+// NAME_std for each measured column (every other one), and runs.
+std::vector<std::string> mean_columns(const std::vector<std::string>& run_columns);
+
+// Seeds of one configuration: every file must have the same columns and the same steps column.
+// The result has the mean_columns() of theirs.
 ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs);
 
 void write_results(const ResultsTable& table, const std::string& path);  // atomic, like RunLog

@@ -17,6 +17,7 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 std::string header() { return std::string(RunLog::header()) + "\n"; }
+std::string baseline_header() { return RunLog::header(RunSchema::baseline) + "\n"; }
 }  // namespace
 
 TEST_CASE("a malformed results file is refused with its file and line") {
@@ -42,9 +43,68 @@ TEST_CASE("the mean over seeds: mean and population std per row, NaN skipped") {
   CHECK_THROWS_WITH_AS(mean_over_runs({read_results(a), read_results(c)}), doctest::Contains("1 rows"), ResultsFileError);
 
   write_results(mean, "build/rt_mean.csv");
-  const ResultsTable back = read_results("build/rt_mean.csv");
+  const ResultsTable back = read_results("build/rt_mean.csv", ResultsKind::mean);
   CHECK(back.columns == mean.columns);
   CHECK(back.values("reward_mean") == std::vector<double>{2, 4});
+  // A mean is not a run, and a run is not a mean.
+  CHECK_THROWS_WITH_AS(read_results("build/rt_mean.csv"), doctest::Contains("rt_mean.csv:1: not the header of a run"), ResultsFileError);
+  CHECK_THROWS_WITH_AS(read_results(a, ResultsKind::mean), doctest::Contains("rt_a.csv:1: not the header of a mean over runs"),
+                       ResultsFileError);
+}
+
+TEST_CASE("the baselines' files: three more columns, carried through the mean; never averaged with the old ones") {
+  const auto a = write("rt_bl_a.csv", baseline_header() + "1,10,1,2,0.5,0.9,0.01,256,0.1,0.25,0.8,0.02\n"
+                                                          "2,20,3,4,0.25,0.7,0.03,256,0.2,0.5,0.6,nan\n");
+  const auto b = write("rt_bl_b.csv", baseline_header() + "1,10,3,2,1.5,0.9,0.01,256,0.1,0.75,0.6,0.04\n"
+                                                          "2,20,5,4,0.75,0.7,0.03,256,0.3,1.5,0.4,0.01\n");
+  const ResultsTable run = read_results(a);
+  CHECK(run.columns.size() == 12);
+  CHECK(run.values("loss_last") == std::vector<double>{0.25, 0.5});
+  const ResultsTable mean = mean_over_runs({run, read_results(b)});
+  CHECK(mean.columns == mean_columns(run.columns));
+  CHECK(mean.columns[mean.columns.size() - 7] == "loss_last_mean");  // after seconds_std, before runs
+  CHECK(mean.values("loss_last_mean") == std::vector<double>{0.5, 1});
+  CHECK(mean.values("loss_last_std") == std::vector<double>{0.25, 0.5});
+  CHECK(mean.values("entropy_last_mean")[0] == doctest::Approx(0.7));
+  CHECK(mean.values("kl_last_mean")[1] == 0.01);  // NaN skipped, as in the other columns
+  CHECK(mean.values("loss_mean") == std::vector<double>{1, 0.5});
+  write_results(mean, "build/rt_bl_mean.csv");
+  CHECK(read_results("build/rt_bl_mean.csv", ResultsKind::mean).columns == mean.columns);
+
+  // A baseline run stored before the _last columns (MicaRL's nine) is still read, not averaged with a newer one.
+  const auto old = write("rt_bl_old.csv", header() + "1,10,1,2,0.5,0.9,0.01,256,0.1\n2,20,3,4,0.25,0.7,0.03,256,0.2\n");
+  CHECK(read_results(old).columns.size() == 9);
+  CHECK_THROWS_WITH_AS(mean_over_runs({run, read_results(old)}),
+                       doctest::Contains("rt_bl_old.csv: its columns 'iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds' "
+                                         "differ from those of build/rt_bl_a.csv 'iteration,steps,reward,eval_reward,loss,entropy,kl,"
+                                         "hidden,seconds,loss_last,entropy_last,kl_last': runs with other columns cannot be averaged"),
+                       ResultsFileError);
+}
+
+TEST_CASE("a header that is neither MicaRL's nor the baselines' is refused, naming both") {
+  const std::string row9 = "1,10,1,nan,0.5,nan,nan,0,0.1\n", row12 = "1,10,1,nan,0.5,nan,nan,0,0.1,0.5,nan,nan\n";
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"rt_h_short.csv", "iteration,steps,reward\n1,10,1\n"},
+           {"rt_h_order.csv", "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,loss_last,entropy_last,kl_last,seconds\n" + row12},
+           {"rt_h_partial.csv", "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds,loss_last\n1,10,1,nan,0.5,nan,nan,0,0.1,0.5\n"},
+           {"rt_h_renamed.csv", "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,time\n" + row9},
+           {"rt_h_extra.csv", "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds,loss_last,entropy_last,kl_last,more\n"
+                              "1,10,1,nan,0.5,nan,nan,0,0.1,0.5,nan,nan,1\n"}}) {
+    CAPTURE(name);
+    const auto path = write(name, text);
+    const std::string first_line = text.substr(0, text.find('\n'));
+    CHECK_THROWS_WITH_AS(read_results(path), doctest::Contains((name + ":1: not the header of a run: '" + first_line + "'").c_str()),
+                         ResultsFileError);
+    CHECK_THROWS_WITH_AS(read_results(path), doctest::Contains(("(expected MicaRL's (and the old baselines') '" + RunLog::header() +
+                                                                "' or the baselines' '" + RunLog::header(RunSchema::baseline) + "')")
+                                                                   .c_str()),
+                         ResultsFileError);
+  }
+  CHECK(read_results(write("rt_h_micarl.csv", header() + row9)).rows.size() == 1);
+  CHECK(read_results(write("rt_h_baseline.csv", baseline_header() + row12)).rows.size() == 1);
+  // Twelve fields under the nine-column header (or the reverse) are refused at their line.
+  CHECK_THROWS_WITH_AS(read_results(write("rt_h_fields.csv", header() + row12)), doctest::Contains("rt_h_fields.csv:2: 12 fields, the header has 9"),
+                       ResultsFileError);
 }
 
 TEST_CASE("the results reader refuses non-finite numbers, padded fields and a last line cut short") {
