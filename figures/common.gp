@@ -11,6 +11,8 @@ set format y "%g"
 set style fill transparent solid 0.2 noborder
 
 mean(config) = "results/mean/".config.".csv"
+# Whether results/mean/CONFIG.csv has the column NAME (from its header line; no file: no).
+has_column(config, name) = strstrt(",".system("head -n 1 '".mean(config)."' 2>/dev/null").",", ",".name.",") > 0
 color_micarl = "#1f77b4"; color_dqn = "#d62728"; color_a2c = "#2ca02c"
 color_n10 = "#9467bd"; color_n20 = "#ff7f0e"; color_n50 = "#1f77b4"
 
