@@ -19,6 +19,8 @@ seeds_note(config) = seeds_of(config) >= 5 ? "" : seeds_of(config) == 0 ? " (not
 # gnuplot leaves a missing file out of the key: a curve not run at all gets its key entry from
 # `NaN ... title not_run(CONFIG, NAME)` instead (an empty title adds no entry).
 not_run(config, name) = seeds_of(config) == 0 ? name." (not run)" : ""
+# Whether results/mean/CONFIG.csv has the column NAME (from its header line; no file: no).
+has_column(config, name) = strstrt(",".system("head -n 1 '".mean(config)."' 2>/dev/null").",", ",".name.",") > 0
 color_micarl = "#1f77b4"; color_dqn = "#d62728"; color_a2c = "#2ca02c"
 color_n10 = "#9467bd"; color_n20 = "#ff7f0e"; color_n50 = "#1f77b4"
 

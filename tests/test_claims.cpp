@@ -238,7 +238,7 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
 
   { std::ofstream(root + "/runs/micarl-CartPole-v1-n10-eta0.1/seed3.csv") << "iteration,steps\n1,x\n"; }
   CHECK(micarl::testing::run_shell(command) == 2);
-  CHECK(micarl::testing::read_text(root + "/err").find("seed3.csv:2") != std::string::npos);
+  CHECK(micarl::testing::read_text(root + "/err").find("seed3.csv:1: not the header of a run") != std::string::npos);
   CHECK(micarl::testing::read_text(root + "/final.csv") == table);  // the stored table is kept
   fs::remove_all(root);
 }
