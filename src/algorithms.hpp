@@ -27,6 +27,7 @@ struct RunSpec {
   std::string out;     // results CSV; empty: no file
   bool quiet = false;  // no progress lines
   bool stop_with_parent = false;  // SIGTERM when the parent process ends (make's runs)
+  bool restart_stale_checkpoint = false;  // a checkpoint of another build: start over (make's runs)
   std::string settings;  // every option that shapes the results, "name=value" lines (checkpoints)
 };
 

@@ -108,7 +108,7 @@ template <class Agent>
 void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec& spec) {
   const std::string label = spec.algo + " " + spec.env_id + " seed " + std::to_string(spec.seed);
   RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet, nullptr, RunSchema::baseline);
-  const RunCheckpoint checkpoint(spec.out, spec.settings);
+  const RunCheckpoint checkpoint(spec.out, spec.settings, spec.restart_stale_checkpoint);
   if (auto saved = checkpoint.load()) {
     log.resume(*saved);
     agent.load(*saved);

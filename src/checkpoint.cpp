@@ -55,7 +55,7 @@ std::string run_settings(const po::variables_map& vm, const RunSpec& spec) {
   std::string text = "seed=" + std::to_string(spec.seed) + "\n";
   for (const auto& [name, value] : vm) {  // sorted by name
     if (name == "out" || name == "quiet" || name == "config" || name == "stop-with-parent" || name == "help" ||
-        name == "seed")
+        name == "seed" || name == "restart-stale-checkpoint")  // (none of these shapes the results)
       continue;
     text += name + "=" + value_text(value.value()) + "\n";
   }
@@ -103,8 +103,8 @@ const std::string& RunCheckpoint::binary_id() {
   return id;
 }
 
-RunCheckpoint::RunCheckpoint(const std::string& result, std::string settings)
-    : path_(result.empty() ? "" : result + ".checkpoint"), settings_(std::move(settings)) {
+RunCheckpoint::RunCheckpoint(const std::string& result, std::string settings, bool restart_stale)
+    : path_(result.empty() ? "" : result + ".checkpoint"), settings_(std::move(settings)), restart_stale_(restart_stale) {
   if (enabled()) remove_stale_temporaries(path_);
 }
 
@@ -121,6 +121,11 @@ std::optional<CheckpointReader> RunCheckpoint::load() const {
   CheckpointReader r(path_, text.str(), sizeof kMagic - 1);
   if (!magic) r.fail("not a micarl checkpoint");
   const std::string binary = r.get_string(), settings = r.get_string();
+  if (binary != binary_id() && restart_stale_) {
+    std::fprintf(stderr, "micarl: checkpoint %s was written by another build of micarl: starting the run over\n",
+                 path_.c_str());
+    return std::nullopt;
+  }
   if (binary != binary_id())
     throw CheckpointError("checkpoint " + path_ + " was written by another build of micarl (binary " + binary +
                           ", this one " + binary_id() + "): it is not used; remove it to start the run over");

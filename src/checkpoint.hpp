@@ -132,7 +132,9 @@ class RunCheckpoint {
  public:
   // `result` is the run's --out (empty: no checkpoint); `settings` from run_settings(). Call
   // with the result's WriterLock held (the RunLog): it removes killed writers' temporaries.
-  RunCheckpoint(const std::string& result, std::string settings);
+  // `restart_stale`: a checkpoint of another build is ignored (a message on stderr; the run
+  // starts over and overwrites it) instead of refused.
+  RunCheckpoint(const std::string& result, std::string settings, bool restart_stale = false);
 
   bool enabled() const { return !path_.empty(); }
   const std::string& path() const { return path_; }
@@ -150,6 +152,7 @@ class RunCheckpoint {
 
  private:
   std::string path_, settings_;
+  bool restart_stale_;
 };
 
 }  // namespace micarl

@@ -49,6 +49,10 @@ po::options_description common_options(RunSpec& spec, std::string& config, std::
        "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
       ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
+      ("restart-stale-checkpoint", po::bool_switch(&spec.restart_stale_checkpoint),
+       "a checkpoint written by another build of micarl is discarded with a message and the run starts over "
+       "(without it: exit 2); make's runs use it, so that a new version of the code redoes the runs it "
+       "interrupted instead of stopping")
       ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
        "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
        "killing make never leaves a trainer writing");

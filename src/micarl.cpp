@@ -399,7 +399,7 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet,
              [=](long i) { return obs + n * static_cast<double>(i); });
   // A checkpoint of this command: resume after its last iteration (src/checkpoint.hpp).
-  const RunCheckpoint checkpoint(spec.out, spec.settings);
+  const RunCheckpoint checkpoint(spec.out, spec.settings, spec.restart_stale_checkpoint);
   if (auto saved = checkpoint.load()) {
     log.resume(*saved);
     agent.load(*saved);

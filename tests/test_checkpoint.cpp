@@ -160,6 +160,18 @@ TEST_CASE("a checkpoint of another command, another binary or a damaged one is r
   other.replace(tag, 16, "0123456789abcdef");
   { std::ofstream(cp, std::ios::binary) << other; }
   refused(args + " --seed 4 --epochs 16", "was written by another build of micarl (binary 0123456789abcdef");
+  // --restart-stale-checkpoint (make's runs): the run starts over instead, and completes.
+  CHECK(run_shell("build/micarl train " + args + " --seed 4 --epochs 16 --restart-stale-checkpoint --out " + out + " 2>" +
+                  err) == 0);
+  CHECK(read_text(err).find("was written by another build of micarl: starting the run over") != std::string::npos);
+  CHECK(read_text(err).find("resumed from its checkpoint") == std::string::npos);
+  CHECK(fs::exists(out));
+  CHECK_FALSE(fs::exists(cp));
+  fs::remove(out);
+  fs::remove(dir + "/run.provenance");
+  // ... but not a checkpoint of another command: that is a mistake, not a new version.
+  { std::ofstream(cp, std::ios::binary) << saved; }
+  refused(args + " --seed 5 --epochs 16 --restart-stale-checkpoint", "belongs to another command (the checkpoint's seed=4");
   { std::ofstream(cp, std::ios::binary) << saved.substr(0, saved.size() - 100); }
   refused(args + " --seed 4 --epochs 16", "is damaged (cut short)");
   { std::ofstream(cp, std::ios::binary) << saved; }
