@@ -114,6 +114,13 @@ bench: deps
 # stored as results/runs/CONFIG/seedK.csv. A stored run is never redone: the binary and the
 # config are order-only prerequisites, and a run's file appears only when the run is complete.
 # `make -j2 reproduce` runs two at a time.
+#
+# RESULTS= puts the run and mean rules' files in another tree (the figures and claims read
+# results/), CONFIG_DIR= reads the configurations from another folder, MICARL= runs another copy of
+# the trainer (one with no rule here is never rebuilt): `make slurm` and `make parallel` use them.
+RESULTS    = results
+CONFIG_DIR = configs
+MICARL     = $(BUILD)/micarl
 
 SEEDS  := 1 2 3 4 5
 ENVS   := CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0
@@ -126,8 +133,8 @@ ETA_OF = $(lastword $(subst -, ,$(BEST_$(1))))
 
 MAIN_CONFIGS := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e) dqn-$e a2c-$e)
 N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ETA_OF,$e)))
-runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),results/runs/$c/seed$s.csv))
-means_of = $(foreach c,$(1),results/mean/$c.csv)
+runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),$(RESULTS)/runs/$c/seed$s.csv))
+means_of = $(foreach c,$(1),$(RESULTS)/mean/$c.csv)
 
 .PHONY: reproduce runs sweep figures figure-zoom figure-4env figure-n claims
 .SECONDARY:
@@ -136,7 +143,7 @@ means_of = $(foreach c,$(1),results/mean/$c.csv)
 # this one ran must stay. (Without this, SIGTERM or SIGHUP to make deletes a target whose time
 # changed during the recipe.) The trainers run with --stop-with-parent: killing make alone, even
 # with SIGKILL, stops them too (they resume from their checkpoint next time).
-.PRECIOUS: results/runs/%.csv results/mean/%.csv
+.PRECIOUS: $(RESULTS)/runs/%.csv $(RESULTS)/mean/%.csv
 
 JOBS ?= $(shell nproc)
 reproduce: deps
@@ -146,7 +153,8 @@ reproduce: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) sweep
 	@$(MAKE) --no-print-directory claims
 
-runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+PAPER_RUNS = $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+runs: $(PAPER_RUNS)
 
 # The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
 # five seeds each (the fp32 side is the paper's configuration itself).
@@ -168,25 +176,29 @@ ablations: $(call means_of,$(ABLATION_CONFIGS))
 SWEEP_N   := 10 20 50
 SWEEP_ETA := 0.01 0.1 0.5 1 5
 SWEEP_E   := 64 128
-SWEEP_RUNS := $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
-                results/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
+SWEEP_RUNS = $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
+               $(RESULTS)/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
 sweep: $(SWEEP_RUNS)
-sweep_word = $(word $(1),$(subst -, ,$(2)))
-results/runs/sweep/%.csv: | $(BUILD)/micarl
-	@mkdir -p $(@D)
-	$(BUILD)/micarl train --stop-with-parent --config configs/sweep.ini --seed $(patsubst seed%,%,$(*F)) --out $@ \
-	  --env $(call sweep_word,2,$(*D))-$(call sweep_word,3,$(*D)) --n $(patsubst n%,%,$(call sweep_word,4,$(*D))) \
-	  --eta $(patsubst eta%,%,$(call sweep_word,5,$(*D))) --epochs $(patsubst E%,%,$(call sweep_word,6,$(*D)))
 
-results/runs/%.csv: | $(BUILD)/micarl
+# The trainer's arguments for the run $(1) = $(RESULTS)/runs/NAME/seedK.csv: NAME is a configuration
+# ($(CONFIG_DIR)/NAME.ini) or sweep/micarl-ENV-nN-etaX-EE ($(CONFIG_DIR)/sweep.ini and those settings).
+run_name   = $(patsubst $(RESULTS)/runs/%/,%,$(dir $(1)))
+sweep_word = $(word $(1),$(subst -, ,$(2)))
+sweep_args = --config $(CONFIG_DIR)/sweep.ini --env $(call sweep_word,2,$(1))-$(call sweep_word,3,$(1)) \
+  --n $(patsubst n%,%,$(call sweep_word,4,$(1))) --eta $(patsubst eta%,%,$(call sweep_word,5,$(1))) \
+  --epochs $(patsubst E%,%,$(call sweep_word,6,$(1)))
+train_args = $(strip $(if $(filter sweep/%,$(call run_name,$(1))),$(call sweep_args,$(notdir $(call run_name,$(1)))),\
+  --config $(CONFIG_DIR)/$(call run_name,$(1)).ini) --seed $(patsubst seed%.csv,%,$(notdir $(1))))
+
+$(RESULTS)/runs/%.csv: | $(MICARL)
 	@mkdir -p $(@D)
-	@test -f configs/$(*D).ini || { echo "no configuration configs/$(*D).ini"; exit 2; }
-	$(BUILD)/micarl train --stop-with-parent --config configs/$(*D).ini --seed $(patsubst seed%,%,$(*F)) --out $@
+	@$(if $(filter sweep/%,$(*D)),,test -f $(CONFIG_DIR)/$(*D).ini || { echo "no configuration $(CONFIG_DIR)/$(*D).ini"; exit 2; })
+	$(MICARL) train --stop-with-parent $(call train_args,$@) --out $@
 
 # Mean and standard deviation over the five seeds of a configuration.
-results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl
+$(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
 	@mkdir -p $(@D)
-	$(BUILD)/micarl summarize --out $@ $^
+	$(MICARL) summarize --out $@ $^
 
 # A verdict on each claim of the paper, from whatever runs are stored (missing ones: "not run").
 # and the final value of every stored configuration: results/final.csv (mean, median, IQM and
