@@ -36,6 +36,9 @@ struct Algorithm {
   std::function<void(po::options_description&)> add_options;
   // Reads and validates its options (ConfigError before any work), trains, writes the results.
   std::function<void(const po::variables_map&, const RunSpec&)> run;
+  // The run's wall time in seconds on one core of the machine of REPRODUCE.md ("What it costs"),
+  // from its checked options: `train --estimate-seconds`, which `make slurm` turns into time limits.
+  std::function<double(const po::variables_map&, const RunSpec&)> estimated_seconds;
 };
 
 const std::vector<Algorithm>& algorithms();

@@ -66,6 +66,12 @@ void add_optimizer_options(po::options_description& o);
 BaselineSchedule read_schedule(const po::variables_map& vm);
 OptimizerSettings read_optimizer(const po::variables_map& vm);
 
+// A baseline's Algorithm::estimated_seconds: `seconds_per_step` (measured, one core of the machine
+// of REPRODUCE.md) times --steps.
+inline auto baseline_seconds(double seconds_per_step) {
+  return [=](const po::variables_map& vm, const RunSpec&) { return seconds_per_step * read_schedule(vm).steps; };
+}
+
 // The loop both baselines run: step the agent, evaluate every eval_interval steps, write a row
 // every row_steps steps. `Agent` provides
 //   void step();                                     one environment step and its updates

@@ -55,7 +55,7 @@ std::string run_settings(const po::variables_map& vm, const RunSpec& spec) {
   std::string text = "seed=" + std::to_string(spec.seed) + "\n";
   for (const auto& [name, value] : vm) {  // sorted by name
     if (name == "out" || name == "quiet" || name == "config" || name == "stop-with-parent" || name == "help" ||
-        name == "seed")
+        name == "seed" || name == "estimate-seconds")
       continue;
     text += name + "=" + value_text(value.value()) + "\n";
   }

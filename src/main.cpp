@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -33,7 +34,7 @@ namespace {
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 3;
 
-po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed) {
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed, bool& estimate) {
   po::options_description common("Every algorithm");
   std::string algos, envs;
   for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
@@ -48,6 +49,9 @@ po::options_description common_options(RunSpec& spec, std::string& config, std::
        "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
       ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
+      ("estimate-seconds", po::bool_switch(&estimate),
+       "print the run's estimated wall time in seconds (one core of the machine REPRODUCE.md measured) and exit "
+       "without training: `make slurm` sets its time limit from it")
       ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
        "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
        "killing make never leaves a trainer writing");
@@ -120,7 +124,8 @@ void stop_with_parent() {
 int train(int argc, char** argv) {
   RunSpec spec;
   std::string config, seed;
-  po::options_description common = common_options(spec, config, seed);
+  bool estimate = false;
+  po::options_description common = common_options(spec, config, seed, estimate);
 
   const std::string name = algorithm_name(argc, argv);
   bool help = false;
@@ -151,10 +156,14 @@ int train(int argc, char** argv) {
   if (spec.stop_with_parent) stop_with_parent();
   spec.seed = parse_seed(seed);
   check_real_options(vm);
-  if (!spec.out.empty()) check_output_path("--out", spec.out, {config});
+  if (!spec.out.empty() && !estimate) check_output_path("--out", spec.out, {config});
   spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
+  if (estimate) {
+    std::printf("%.0f\n", std::ceil(algorithm.estimated_seconds(vm, spec)));
+    return 0;
+  }
   try {
     algorithm.run(vm, spec);
   } catch (const Divergence&) {

@@ -473,7 +473,9 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
 
 Algorithm micarl_algorithm() {
   return {"micarl", "the paper's algorithm (Alg. 1): cascade network, Boltzmann policy over the sum of past Q",
-          add_micarl_options, run_micarl};
+          add_micarl_options, run_micarl, [](const po::variables_map& vm, const RunSpec& spec) {
+            return micarl_run_seconds(micarl_settings(vm), make_environment(spec.env_id)->observation_size());
+          }};
 }
 
 }  // namespace micarl

@@ -30,6 +30,17 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
   return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
 }
 
+double micarl_run_seconds(const MicaRLSettings& s, int input_size) {
+  constexpr double kSecondsPerMultiplyAdd = 4.418e-11, kSecondsPerTransition = 9.44e-6;
+  const double n = s.block_size, epochs = s.epochs;
+  const double acting_penalty = s.envs >= 16 ? 1 : 1 + 2 * (16.0 - s.envs) / 15;  // 3 with one copy
+  double per_state = 0;  // multiply-adds per collected transition, over the whole run
+  for (int i = 1; i <= s.iterations; ++i)
+    per_state += epochs * (input_size + n * (i - 1)) * n + acting_penalty * n * n * i * static_cast<double>(i) / 2;
+  const double transitions = static_cast<double>(s.iterations) * s.samples;
+  return s.samples * per_state * kSecondsPerMultiplyAdd + transitions * kSecondsPerTransition;
+}
+
 void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {
   const auto env = make_environment(env_id);
   char message[512];

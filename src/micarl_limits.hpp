@@ -1,5 +1,5 @@
 // What a MicaRL run must fit in, checked before it starts (issue 8): float range for its logits
-// and the machine's memory for its largest iteration.
+// and the machine's memory for its largest iteration; and how long it takes (issue 11).
 #pragma once
 #include <string>
 
@@ -19,6 +19,13 @@ double micarl_logit_bound(const MicaRLSettings& s, double max_abs_reward);
 // to 16 rows, samples + envs + max(64, samples / 8) columns), the frozen blocks, the heads, the
 // trainable block with its gradient and Adam moments, and the per-state head values.
 double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions);
+
+// Seconds a run takes alone on one core of the machine of REPRODUCE.md (AVX-512 kernels): the
+// multiply-adds of training (iteration i: samples * E epochs through a block of n units reading
+// input + n (i - 1) features) and of acting (about n^2 i^2 / 2 per state through the frozen blocks,
+// three times dearer per state with one environment copy than with 16), plus a cost per
+// transition. Its two constants fit the measured CartPole n = 10 (31 s) and Acrobot n = 50 (547 s).
+double micarl_run_seconds(const MicaRLSettings& s, int input_size);
 
 // ConfigError when the logit bound or the memory (vs MemTotal) is exceeded.
 void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id);

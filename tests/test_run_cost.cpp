@@ -1,0 +1,62 @@
+// `train --estimate-seconds` (issue 11): a run's wall time on one core of the machine of
+// REPRODUCE.md, which `make slurm` turns into a time limit, against the times measured there.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "cli_helpers.hpp"
+#include "micarl_limits.hpp"
+
+using namespace micarl::testing;
+
+namespace {
+
+const std::string kOut = "build/test_run_cost.out";
+const std::string kErr = "build/test_run_cost.err";
+
+// The estimate for `train ARGS` (-1 if the command failed).
+double estimate(const std::string& args) {
+  if (run_trainer(args + " --estimate-seconds", kOut, kErr) != 0) return -1;
+  return std::stod(read_text(kOut));
+}
+
+}  // namespace
+
+TEST_CASE("the estimates match the measured runs of REPRODUCE.md") {
+  // Alone on the machine: CartPole n = 10 31 s, Acrobot n = 50 547 s, Acrobot n = 50 with one
+  // environment copy 909 s; the stored DQN runs 89 to 168 s, A2C 2 to 3 s.
+  CHECK(estimate("--config configs/micarl-CartPole-v1-n10-eta0.1.ini") == doctest::Approx(31).epsilon(0.1));
+  CHECK(estimate("--config configs/micarl-Acrobot-v1-n50-eta1.ini") == doctest::Approx(547).epsilon(0.1));
+  CHECK(estimate("--config configs/micarl-Acrobot-v1-n50-eta1.ini --envs 1") == doctest::Approx(909).epsilon(0.25));
+  const double dqn = estimate("--config configs/dqn-CartPole-v1.ini");
+  CHECK(dqn >= 168);
+  CHECK(dqn < 2 * 168);
+  CHECK(estimate("--config configs/a2c-Pendulum-v1.ini") <= 10);
+  // Twice the epochs, about twice the training; ten times the steps, ten times the time.
+  const double e128 = estimate("--config configs/sweep.ini --env Acrobot-v1 --n 50 --eta 1 --epochs 128");
+  CHECK(e128 > 1.5 * 547);
+  CHECK(estimate("--config configs/dqn-CartPole-v1.ini --steps 10000000") == doctest::Approx(10 * dqn).epsilon(0.01));
+}
+
+TEST_CASE("--estimate-seconds trains nothing and writes nothing, but refuses bad settings") {
+  const std::string out = "build/test_run_cost_never.csv";
+  std::filesystem::remove(out);
+  CHECK(estimate("--config configs/micarl-CartPole-v1-n10-eta0.1.ini --out " + out) > 0);
+  CHECK(!std::filesystem::exists(out));
+  CHECK(!std::filesystem::exists(out + ".checkpoint"));
+  CHECK(run_trainer("--algo micarl --env CartPole-v1 --n 0 --estimate-seconds", kOut, kErr) == 2);
+  CHECK(read_text(kErr).find("--n must be positive") != std::string::npos);
+  CHECK(run_trainer("--algo dqn --env Nowhere-v0 --estimate-seconds", kOut, kErr) == 2);
+}
+
+TEST_CASE("the MicaRL estimate grows with the network and with fewer environment copies") {
+  micarl::MicaRLSettings s;
+  const double base = micarl::micarl_run_seconds(s, 4);
+  s.block_size *= 2;
+  CHECK(micarl::micarl_run_seconds(s, 4) > 3 * base);  // about n^2 in both products
+  s.envs = 1;
+  const double one_copy = micarl::micarl_run_seconds(s, 4);
+  s.envs = 16;
+  CHECK(one_copy > micarl::micarl_run_seconds(s, 4));
+}
