@@ -9,18 +9,25 @@
 
 SHELL    := /bin/bash
 CXX      ?= g++
-CXXFLAGS ?= -std=c++17 -O3 -march=native -ffp-contract=off -fno-math-errno -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
+# ARCH=x86-64-v3 (any -march value) builds for that instruction set instead of this machine's, into
+# build-ARCH/: one binary for every node of a cluster (without AVX-512 it has the portable kernels).
+# A binary refuses to start, naming what is missing, on a CPU without its instruction set. (These
+# settings, like those of the runs below, come from make's command line, never from the
+# environment: a shell's ARCH=x86_64 or RESULTS=... must not change what is built or where.)
+ARCH     := native
+CXXFLAGS ?= -std=c++17 -O3 -march=$(ARCH) -ffp-contract=off -fno-math-errno -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
             -Wno-maybe-uninitialized
 CPPFLAGS += -Isrc -Ienvs -isystem /usr/include/eigen3 -MMD -MP
 LDLIBS   += -lboost_program_options
 
 # PORTABLE=1 builds (into build-portable/) with the portable kernels of src/micarl_kernels.hpp
 # instead of the AVX-512 ones, as on a machine without AVX-512: `make test PORTABLE=1` tests them.
+ARCH_SUFFIX := $(if $(filter-out native,$(ARCH)),-$(ARCH))
 ifeq ($(PORTABLE),1)
-BUILD    := build-portable
+BUILD    := build-portable$(ARCH_SUFFIX)
 CPPFLAGS += -DMICARL_PORTABLE_KERNELS
 else
-BUILD    := build
+BUILD    := build$(ARCH_SUFFIX)
 endif
 LIB_SRC  := $(filter-out src/main.cpp,$(wildcard src/*.cpp)) $(wildcard envs/*.cpp)
 TEST_SRC := $(wildcard tests/test_*.cpp)
@@ -50,8 +57,9 @@ help:
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
+	@echo "make ARCH=x86-64-v3  build for that instruction set instead of this machine's (build-x86-64-v3/)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
-	@echo "make clean         remove build/ and build-portable/"
+	@echo "make clean         remove build/ and build-portable/ (and build-ARCH/ with ARCH=)"
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
@@ -235,6 +243,6 @@ figures/%.png:
 	  figures/$(patsubst %-ci,%,$*).gp
 
 clean:
-	rm -rf build build-portable
+	rm -rf build build-portable $(BUILD)
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

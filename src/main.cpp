@@ -3,7 +3,8 @@
 //   micarl replay --reference FILE.csv [--env ID]
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
-// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run, 4 a CPU without the
+// binary's instruction set (src/cpu_check.cpp, checked before main).
 #include <sys/prctl.h>
 #include <unistd.h>
 

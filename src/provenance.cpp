@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "cpu_check.hpp"
+
 // Set by the Makefile for this file only (src/provenance.o is rebuilt whenever another object
 // is): the source's commit and state, a hash of the source files, the compiler's flags.
 #ifndef MICARL_SOURCE_COMMIT
@@ -85,31 +87,10 @@ std::string build_isa() {
 #else
       "other";
 #endif
-  // Only the extensions that change which code the compiler or the kernels emit.
-#ifdef __SSE4_2__
-  isa += "+sse4.2";
-#endif
-#ifdef __AVX2__
-  isa += "+avx2";
-#endif
-#ifdef __FMA__
-  isa += "+fma";
-#endif
-#ifdef __AVX512F__
-  isa += "+avx512f";
-#endif
-#ifdef __AVX512BW__
-  isa += "+avx512bw";
-#endif
-#ifdef __AVX512DQ__
-  isa += "+avx512dq";
-#endif
-#ifdef __AVX512VL__
-  isa += "+avx512vl";
-#endif
-#ifdef __AVX512BF16__
-  isa += "+avx512bf16";
-#endif
+  // Every extension the compiler may use (src/cpu_check.cpp, which refuses a CPU without one).
+  std::size_t count = 0;
+  const CpuFeature* used = cpu_features_used(count);
+  for (std::size_t i = 0; i < count; ++i) isa += std::string("+") + used[i].name;
 #ifdef MICARL_PORTABLE_KERNELS
   isa += "+portable-kernels";
 #endif
