@@ -57,6 +57,8 @@ help:
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
+	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
+	@echo "make slurm         the missing runs as one Slurm array (SLURM_MAX=, SBATCH_OPTS=); again: what is still missing"
 	@echo "make ARCH=x86-64-v3  build for that instruction set instead of this machine's (build-x86-64-v3/)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/ (and build-ARCH/ with ARCH=)"
@@ -241,6 +243,46 @@ figures/%.png:
 	gnuplot -e "best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
 	  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'" \
 	  figures/$(patsubst %-ci,%,$*).gp
+
+# ---------------------------------------------------------------------------------------------
+# Past one machine (REPRODUCE.md, "Running on a cluster"): the same runs by Slurm or by GNU parallel
+# over ssh, each made by the rule above (its name, its checkpoint, its atomic write). The binary is
+# built here once and copied into $(SCALEOUT_DIR)/bin under its hash: the jobs run that copy, which
+# no rule rebuilds, and rebuilding here changes nothing for them.
+#
+# RUNS: the runs to consider, as result paths (default: `make runs`'s, then the grid's; for the
+# ablations RUNS='$(call runs_of,$(ABLATION_CONFIGS))'); SELECT: a shell pattern on their NAME
+# (CONFIG, or sweep/NAME in the grid), e.g. SELECT='micarl-*', SELECT='sweep/*|dqn-*'.
+RUNS         = $(PAPER_RUNS) $(SWEEP_RUNS)
+SELECT       = *
+SCALEOUT_DIR = scaleout
+selected_runs = $(call uniq,$(shell set -- $(foreach r,$(RUNS),$(call run_name,$r) $r); \
+                  while [ -n "$$1" ]; do case $$1 in ($(SELECT)) echo $$2;; esac; shift 2; done))
+uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(1))))
+missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
+print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
+
+.PHONY: list-runs list-all-runs slurm
+list-runs:
+	@$(call print_lines,$(missing_runs))
+list-all-runs:
+	@$(call print_lines,$(selected_runs))
+
+# make slurm: one Slurm array of the missing runs, less those still queued by an earlier one; its
+# task i makes line i of the array's task list. SLURM_MAX: at most so many tasks at once; SBATCH_OPTS:
+# sbatch's options (--partition=, --account=, --mem=, --time= to override the estimate); the time
+# limit per task is SLURM_TIME_FACTOR times the longest run's `micarl train --estimate-seconds`,
+# plus 5 minutes. SLURM_WAIT=1 waits for the array to end and fails if a run is still missing.
+SLURM_MAX         =
+SBATCH_OPTS       =
+SLURM_TIME_FACTOR = 3
+SLURM_WAIT        =
+slurm:
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@set -o pipefail; \
+	{ $(foreach r,$(missing_runs),s=$$($(BUILD)/micarl train --estimate-seconds $(call train_args,$r)) && echo "$r $$s" &&) true; } | \
+	  SLURM_MAX='$(SLURM_MAX)' SBATCH_OPTS='$(SBATCH_OPTS)' SLURM_TIME_FACTOR='$(SLURM_TIME_FACTOR)' \
+	  SLURM_WAIT='$(SLURM_WAIT)' scripts/slurm-submit $(SCALEOUT_DIR) $(BUILD)/micarl RESULTS=$(RESULTS) CONFIG_DIR=$(CONFIG_DIR)
 
 clean:
 	rm -rf build build-portable $(BUILD)
