@@ -59,6 +59,7 @@ help:
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
 	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
 	@echo "make slurm         the missing runs as one Slurm array (SLURM_MAX=, SBATCH_OPTS=); again: what is still missing"
+	@echo "make parallel HOSTS=node1,node2  the runs by GNU parallel over ssh (SHARED=0: no shared folder)"
 	@echo "make ARCH=x86-64-v3  build for that instruction set instead of this machine's (build-x86-64-v3/)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/ (and build-ARCH/ with ARCH=)"
@@ -262,7 +263,7 @@ uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(
 missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
 print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
 
-.PHONY: list-runs list-all-runs slurm
+.PHONY: list-runs list-all-runs slurm parallel
 list-runs:
 	@$(call print_lines,$(missing_runs))
 list-all-runs:
@@ -283,6 +284,22 @@ slurm:
 	{ $(foreach r,$(missing_runs),s=$$($(BUILD)/micarl train --estimate-seconds $(call train_args,$r)) && echo "$r $$s" &&) true; } | \
 	  SLURM_MAX='$(SLURM_MAX)' SBATCH_OPTS='$(SBATCH_OPTS)' SLURM_TIME_FACTOR='$(SLURM_TIME_FACTOR)' \
 	  SLURM_WAIT='$(SLURM_WAIT)' scripts/slurm-submit $(SCALEOUT_DIR) $(BUILD)/micarl RESULTS=$(RESULTS) CONFIG_DIR=$(CONFIG_DIR)
+
+# make parallel HOSTS=...: the selected runs by GNU parallel on the machines HOSTS (its --sshlogin
+# list: "node1,node2", "8/node1,:", where ":" is this machine; PARALLEL_SSH="ssh -p 2222" is
+# parallel's own setting), PARALLEL_JOBS at once on each (default: its cores). SHARED=1: the machines
+# see this folder at the same path; SHARED=0: a job gets the Makefile, the configurations and the
+# binary in PARALLEL_WORKDIR (an absolute path there) and its result comes back here. Resumable: the
+# list is fixed (a stored run is a no-op), and its joblog in $(SCALEOUT_DIR)/parallel skips the
+# jobs done, less those whose result has since been removed.
+HOSTS            = :
+SHARED           = 1
+PARALLEL_JOBS    =
+PARALLEL_WORKDIR = /tmp/micarl-runs
+parallel:
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@$(call print_lines,$(selected_runs)) | HOSTS='$(HOSTS)' SHARED='$(SHARED)' PARALLEL_JOBS='$(PARALLEL_JOBS)' \
+	  PARALLEL_WORKDIR='$(PARALLEL_WORKDIR)' scripts/parallel-runs $(SCALEOUT_DIR) $(BUILD)/micarl $(RESULTS) $(CONFIG_DIR)
 
 clean:
 	rm -rf build build-portable $(BUILD)
