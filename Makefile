@@ -60,6 +60,7 @@ help:
 	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
 	@echo "make slurm         the missing runs as one Slurm array (SLURM_MAX=, SBATCH_OPTS=); again: what is still missing"
 	@echo "make parallel HOSTS=node1,node2  the runs by GNU parallel over ssh (SHARED=0: no shared folder)"
+	@echo "make test-scaleout make slurm and make parallel tested on a one-node Slurm and an sshd of this machine"
 	@echo "make ARCH=x86-64-v3  build for that instruction set instead of this machine's (build-x86-64-v3/)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
 	@echo "make clean         remove build/ and build-portable/ (and build-ARCH/ with ARCH=)"
@@ -263,7 +264,7 @@ uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(
 missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
 print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
 
-.PHONY: list-runs list-all-runs slurm parallel
+.PHONY: list-runs list-all-runs slurm parallel test-scaleout
 list-runs:
 	@$(call print_lines,$(missing_runs))
 list-all-runs:
@@ -300,6 +301,12 @@ parallel:
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@$(call print_lines,$(selected_runs)) | HOSTS='$(HOSTS)' SHARED='$(SHARED)' PARALLEL_JOBS='$(PARALLEL_JOBS)' \
 	  PARALLEL_WORKDIR='$(PARALLEL_WORKDIR)' scripts/parallel-runs $(SCALEOUT_DIR) $(BUILD)/micarl $(RESULTS) $(CONFIG_DIR)
+
+# A one-node Slurm and an ssh server on this machine, in a scratch folder, and the checks of
+# tests/scaleout/run on a few runs of seconds (installs slurm-wlm, munge, parallel when missing).
+test-scaleout: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@tests/scaleout/run
 
 clean:
 	rm -rf build build-portable $(BUILD)
