@@ -3,6 +3,7 @@
 # scale-out tests, all on this machine: munged, a one-node Slurm (slurmctld, slurmd) and an sshd on
 # 127.0.0.1, with SLURM_CONF and PARALLEL_SSH set for them. Every daemon is stopped by its pid, and
 # the scratch folder removed, when the shell that sourced this exits, whatever the reason.
+
 # ---------------------------------------------------------------------------------------------
 # Packages. Debian's packages of daemons start them when installed, unless policy-rc.d says no:
 # this script says no while it installs, so that only the daemons below, its own, ever run.
@@ -15,9 +16,13 @@ if ((${#missing[@]})); then
   echo "installing Debian packages: ${missing[*]}"
   policy=/usr/sbin/policy-rc.d own_policy=
   if [ ! -e $policy ]; then printf '#!/bin/sh\nexit 101\n' > $policy && chmod +x $policy && own_policy=1; fi
-  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  apt_log=$(mktemp)
+  apt-get update -qq > "$apt_log" 2>&1 &&
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >> "$apt_log" 2>&1
   status=$?
   if [ -n "$own_policy" ]; then rm -f $policy; fi
+  if [ $status -ne 0 ]; then cat "$apt_log"; fi
+  rm -f "$apt_log"
   [ $status -eq 0 ] || { echo "tests/scaleout/run: apt-get install failed"; exit 2; }
 fi
 
