@@ -32,6 +32,7 @@ scratch=$(mktemp -d /tmp/micarl-scaleout.XXXXXX)
 chmod 755 "$scratch"
 pids=() own_run_sshd=
 stop_daemons() {
+  [ "$BASHPID" = "$$" ] || return 0  # not in a subshell that inherited the trap
   if [ -n "${SLURM_CONF:-}" ] && [ -f "$scratch/slurm/slurmctld.pid" ]; then
     scancel --user="$(id -un)" 2>/dev/null
     for _ in $(seq 20); do squeue -h 2>/dev/null | grep -q . || break; sleep 0.5; done
