@@ -9,18 +9,25 @@
 
 SHELL    := /bin/bash
 CXX      ?= g++
-CXXFLAGS ?= -std=c++17 -O3 -march=native -ffp-contract=off -fno-math-errno -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
+# ARCH=x86-64-v3 (any -march value) builds for that instruction set instead of this machine's, into
+# build-ARCH/: one binary for every node of a cluster (without AVX-512 it has the portable kernels).
+# A binary refuses to start, naming what is missing, on a CPU without its instruction set. (These
+# settings, like those of the runs below, come from make's command line, never from the
+# environment: a shell's ARCH=x86_64 or RESULTS=... must not change what is built or where.)
+ARCH     := native
+CXXFLAGS ?= -std=c++17 -O3 -march=$(ARCH) -ffp-contract=off -fno-math-errno -DNDEBUG -Wall -Wextra -Wno-unused-parameter \
             -Wno-maybe-uninitialized
 CPPFLAGS += -Isrc -Ienvs -isystem /usr/include/eigen3 -MMD -MP
 LDLIBS   += -lboost_program_options
 
 # PORTABLE=1 builds (into build-portable/) with the portable kernels of src/micarl_kernels.hpp
 # instead of the AVX-512 ones, as on a machine without AVX-512: `make test PORTABLE=1` tests them.
+ARCH_SUFFIX := $(if $(filter-out native,$(ARCH)),-$(ARCH))
 ifeq ($(PORTABLE),1)
-BUILD    := build-portable
+BUILD    := build-portable$(ARCH_SUFFIX)
 CPPFLAGS += -DMICARL_PORTABLE_KERNELS
 else
-BUILD    := build
+BUILD    := build$(ARCH_SUFFIX)
 endif
 LIB_SRC  := $(filter-out src/main.cpp,$(wildcard src/*.cpp)) $(wildcard envs/*.cpp)
 TEST_SRC := $(wildcard tests/test_*.cpp)
@@ -52,8 +59,13 @@ help:
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
+	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
+	@echo "make slurm         the missing runs as one Slurm array (SLURM_MAX=, SBATCH_OPTS=); again: what is still missing"
+	@echo "make parallel HOSTS=node1,node2  the runs by GNU parallel over ssh (SHARED=0: no shared folder)"
+	@echo "make test-scaleout make slurm and make parallel tested on a one-node Slurm and an sshd of this machine"
+	@echo "make ARCH=x86-64-v3  build for that instruction set instead of this machine's (build-x86-64-v3/)"
 	@echo "make deps          install the missing Debian packages: $(DEBIAN_PACKAGES)"
-	@echo "make clean         remove build/ and build-portable/"
+	@echo "make clean         remove build/ and build-portable/ (and build-ARCH/ with ARCH=)"
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
@@ -80,7 +92,7 @@ $(BUILD)/bench: $(BENCH_OBJ) $(LIB_OBJ)
 # Makefile had uncommitted changes, a hash of those files, the flags and what -march=native meant.
 SOURCE_FILES := $(sort $(wildcard src/*.cpp src/*.hpp envs/*.cpp envs/*.hpp)) Makefile
 $(BUILD)/obj/src/provenance.o: $(filter-out $(BUILD)/obj/src/provenance.o,$(LIB_OBJ)) $(BUILD)/obj/src/main.o
-$(BUILD)/obj/src/provenance.o: CPPFLAGS += \
+$(BUILD)/obj/src/provenance.o: private CPPFLAGS += \
   -DMICARL_SOURCE_COMMIT='"$(shell git rev-parse HEAD 2>/dev/null || echo unknown)"' \
   -DMICARL_SOURCE_DIRTY='"$(shell git status --porcelain -- src envs Makefile 2>/dev/null | grep -q . && echo yes || echo no)"' \
   -DMICARL_SOURCE_SHA256='"$(shell cat $(SOURCE_FILES) | sha256sum | cut -c1-64)"' \
@@ -116,6 +128,13 @@ bench: deps
 # stored as results/runs/CONFIG/seedK.csv. A stored run is never redone: the binary and the
 # config are order-only prerequisites, and a run's file appears only when the run is complete.
 # `make -j2 reproduce` runs two at a time.
+#
+# RESULTS= puts the run and mean rules' files in another tree (the figures and claims read
+# results/), CONFIG_DIR= reads the configurations from another folder, MICARL= runs another copy of
+# the trainer (one with no rule here is never rebuilt): `make slurm` and `make parallel` use them.
+RESULTS    = results
+CONFIG_DIR = configs
+MICARL     = $(BUILD)/micarl
 
 SEEDS  := 1 2 3 4 5
 ENVS   := CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0
@@ -128,8 +147,8 @@ ETA_OF = $(lastword $(subst -, ,$(BEST_$(1))))
 
 MAIN_CONFIGS := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e) dqn-$e a2c-$e)
 N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ETA_OF,$e)))
-runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),results/runs/$c/seed$s.csv))
-means_of = $(foreach c,$(1),results/mean/$c.csv)
+runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),$(RESULTS)/runs/$c/seed$s.csv))
+means_of = $(foreach c,$(1),$(RESULTS)/mean/$c.csv)
 
 .PHONY: reproduce runs sweep figures figure-zoom figure-4env figure-n claims
 .SECONDARY:
@@ -137,8 +156,9 @@ means_of = $(foreach c,$(1),results/mean/$c.csv)
 # only complete (the trainer renames it at the end), and one that another make completed while
 # this one ran must stay. (Without this, SIGTERM or SIGHUP to make deletes a target whose time
 # changed during the recipe.) The trainers run with --stop-with-parent: killing make alone, even
-# with SIGKILL, stops them too (they resume from their checkpoint next time).
-.PRECIOUS: results/runs/%.csv results/mean/%.csv
+# with SIGKILL, stops them too (they resume from their checkpoint next time), and with
+# --restart-stale-checkpoint: a run interrupted under an older build of the code starts over.
+.PRECIOUS: $(RESULTS)/runs/%.csv $(RESULTS)/mean/%.csv
 
 JOBS ?= $(shell nproc)
 reproduce: deps
@@ -149,7 +169,8 @@ reproduce: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) sweep
 	@$(MAKE) --no-print-directory claims
 
-runs: $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+PAPER_RUNS = $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+runs: $(PAPER_RUNS)
 
 # The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
 # five seeds each (the fp32 side is the paper's configuration itself).
@@ -171,25 +192,29 @@ ablations: $(call means_of,$(ABLATION_CONFIGS))
 SWEEP_N   := 10 20 50
 SWEEP_ETA := 0.01 0.1 0.5 1 5
 SWEEP_E   := 64 128
-SWEEP_RUNS := $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
-                results/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
+SWEEP_RUNS = $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
+               $(RESULTS)/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
 sweep: $(SWEEP_RUNS)
-sweep_word = $(word $(1),$(subst -, ,$(2)))
-results/runs/sweep/%.csv: | $(BUILD)/micarl
-	@mkdir -p $(@D)
-	$(BUILD)/micarl train --stop-with-parent --config configs/sweep.ini --seed $(patsubst seed%,%,$(*F)) --out $@ \
-	  --env $(call sweep_word,2,$(*D))-$(call sweep_word,3,$(*D)) --n $(patsubst n%,%,$(call sweep_word,4,$(*D))) \
-	  --eta $(patsubst eta%,%,$(call sweep_word,5,$(*D))) --epochs $(patsubst E%,%,$(call sweep_word,6,$(*D)))
 
-results/runs/%.csv: | $(BUILD)/micarl
+# The trainer's arguments for the run $(1) = $(RESULTS)/runs/NAME/seedK.csv: NAME is a configuration
+# ($(CONFIG_DIR)/NAME.ini) or sweep/micarl-ENV-nN-etaX-EE ($(CONFIG_DIR)/sweep.ini and those settings).
+run_name   = $(patsubst $(RESULTS)/runs/%/,%,$(dir $(1)))
+sweep_word = $(word $(1),$(subst -, ,$(2)))
+sweep_args = --config $(CONFIG_DIR)/sweep.ini --env $(call sweep_word,2,$(1))-$(call sweep_word,3,$(1)) \
+  --n $(patsubst n%,%,$(call sweep_word,4,$(1))) --eta $(patsubst eta%,%,$(call sweep_word,5,$(1))) \
+  --epochs $(patsubst E%,%,$(call sweep_word,6,$(1)))
+train_args = $(strip $(if $(filter sweep/%,$(call run_name,$(1))),$(call sweep_args,$(notdir $(call run_name,$(1)))),\
+  --config $(CONFIG_DIR)/$(call run_name,$(1)).ini) --seed $(patsubst seed%.csv,%,$(notdir $(1))))
+
+$(RESULTS)/runs/%.csv: | $(MICARL)
 	@mkdir -p $(@D)
-	@test -f configs/$(*D).ini || { echo "no configuration configs/$(*D).ini"; exit 2; }
-	$(BUILD)/micarl train --stop-with-parent --config configs/$(*D).ini --seed $(patsubst seed%,%,$(*F)) --out $@
+	@$(if $(filter sweep/%,$(*D)),,test -f $(CONFIG_DIR)/$(*D).ini || { echo "no configuration $(CONFIG_DIR)/$(*D).ini"; exit 2; })
+	$(MICARL) train --stop-with-parent --restart-stale-checkpoint $(call train_args,$@) --out $@
 
 # Mean and standard deviation over the five seeds of a configuration.
-results/mean/%.csv: $$(call runs_of,%) | $(BUILD)/micarl
+$(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
 	@mkdir -p $(@D)
-	$(BUILD)/micarl summarize --out $@ $^
+	$(MICARL) summarize --out $@ $^
 
 # A verdict on each claim of the paper, from whatever runs are stored (missing ones: "not run").
 # and the final value of every stored configuration: results/final.csv (mean, median, IQM and
@@ -258,7 +283,69 @@ check-results: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
 
+# ---------------------------------------------------------------------------------------------
+# Past one machine (REPRODUCE.md, "Running on a cluster"): the same runs by Slurm or by GNU parallel
+# over ssh, each made by the rule above (its name, its checkpoint, its atomic write). The binary is
+# built here once and copied into $(SCALEOUT_DIR)/bin under its hash: the jobs run that copy, which
+# no rule rebuilds, and rebuilding here changes nothing for them.
+#
+# RUNS: the runs to consider, as result paths (default: `make runs`'s, then the grid's; for the
+# ablations RUNS='$(call runs_of,$(ABLATION_CONFIGS))'); SELECT: a shell pattern on their NAME
+# (CONFIG, or sweep/NAME in the grid), e.g. SELECT='micarl-*', SELECT='sweep/*|dqn-*'.
+RUNS         = $(PAPER_RUNS) $(SWEEP_RUNS)
+SELECT       = *
+SCALEOUT_DIR = scaleout
+selected_runs = $(call uniq,$(shell set -- $(foreach r,$(RUNS),$(call run_name,$r) $r); \
+                  while [ -n "$$1" ]; do case $$1 in ($(SELECT)) echo $$2;; esac; shift 2; done))
+uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(1))))
+missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
+print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
+
+.PHONY: list-runs list-all-runs slurm parallel test-scaleout
+list-runs:
+	@$(call print_lines,$(missing_runs))
+list-all-runs:
+	@$(call print_lines,$(selected_runs))
+
+# make slurm: one Slurm array of the missing runs, less those still queued by an earlier one; its
+# task i makes line i of the array's task list. SLURM_MAX: at most so many tasks at once; SBATCH_OPTS:
+# sbatch's options (--partition=, --account=, --mem=, --time= to override the estimate); the time
+# limit per task is SLURM_TIME_FACTOR times the longest run's `micarl train --estimate-seconds`,
+# plus 5 minutes. SLURM_WAIT=1 waits for the array to end and fails if a run is still missing.
+SLURM_MAX         =
+SBATCH_OPTS       =
+SLURM_TIME_FACTOR = 3
+SLURM_WAIT        =
+slurm:
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@set -o pipefail; \
+	{ $(foreach r,$(missing_runs),s=$$($(BUILD)/micarl train --estimate-seconds $(call train_args,$r)) && echo "$r $$s" &&) true; } | \
+	  SLURM_MAX='$(SLURM_MAX)' SBATCH_OPTS='$(SBATCH_OPTS)' SLURM_TIME_FACTOR='$(SLURM_TIME_FACTOR)' \
+	  SLURM_WAIT='$(SLURM_WAIT)' scripts/slurm-submit $(SCALEOUT_DIR) $(BUILD)/micarl RESULTS=$(RESULTS) CONFIG_DIR=$(CONFIG_DIR)
+
+# make parallel HOSTS=...: the selected runs by GNU parallel on the machines HOSTS (its --sshlogin
+# list: "node1,node2", "8/node1,:", where ":" is this machine; PARALLEL_SSH="ssh -p 2222" is
+# parallel's own setting), PARALLEL_JOBS at once on each (default: its cores). SHARED=1: the machines
+# see this folder at the same path; SHARED=0: a job gets the Makefile, the configurations and the
+# binary in PARALLEL_WORKDIR (an absolute path there) and its result comes back here. Resumable: the
+# list is fixed (a stored run is a no-op), and its joblog in $(SCALEOUT_DIR)/parallel skips the
+# jobs done, less those whose result has since been removed.
+HOSTS            = :
+SHARED           = 1
+PARALLEL_JOBS    =
+PARALLEL_WORKDIR = /tmp/micarl-runs
+parallel:
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@$(call print_lines,$(selected_runs)) | HOSTS='$(HOSTS)' SHARED='$(SHARED)' PARALLEL_JOBS='$(PARALLEL_JOBS)' \
+	  PARALLEL_WORKDIR='$(PARALLEL_WORKDIR)' scripts/parallel-runs $(SCALEOUT_DIR) $(BUILD)/micarl $(RESULTS) $(CONFIG_DIR)
+
+# A one-node Slurm and an ssh server on this machine, in a scratch folder, and the checks of
+# tests/scaleout/run on a few runs of seconds (installs slurm-wlm, munge, parallel when missing).
+test-scaleout: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@tests/scaleout/run
+
 clean:
-	rm -rf build build-portable
+	rm -rf build build-portable $(BUILD)
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

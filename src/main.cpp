@@ -4,13 +4,15 @@
 //   micarl summarize --out MEAN.csv RUN.csv...
 //   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
 //   micarl build-info
-// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run.
+// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run, 4 a CPU without the
+// binary's instruction set (src/cpu_check.cpp, checked before main).
 #include <sys/prctl.h>
 #include <unistd.h>
 
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -34,7 +36,7 @@ namespace {
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 3;
 
-po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed) {
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed, bool& estimate) {
   po::options_description common("Every algorithm");
   std::string algos, envs;
   for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
@@ -53,6 +55,9 @@ po::options_description common_options(RunSpec& spec, std::string& config, std::
        "a checkpoint written by another build of micarl is discarded with a message and the run starts over "
        "(without it: exit 2); make's runs use it, so that a new version of the code redoes the runs it "
        "interrupted instead of stopping")
+      ("estimate-seconds", po::bool_switch(&estimate),
+       "print the run's estimated wall time in seconds (one core of the machine REPRODUCE.md measured) and exit "
+       "without training: `make slurm` sets its time limit from it")
       ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
        "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
        "killing make never leaves a trainer writing");
@@ -125,7 +130,8 @@ void stop_with_parent() {
 int train(int argc, char** argv) {
   RunSpec spec;
   std::string config, seed;
-  po::options_description common = common_options(spec, config, seed);
+  bool estimate = false;
+  po::options_description common = common_options(spec, config, seed, estimate);
 
   const std::string name = algorithm_name(argc, argv);
   bool help = false;
@@ -156,10 +162,14 @@ int train(int argc, char** argv) {
   if (spec.stop_with_parent) stop_with_parent();
   spec.seed = parse_seed(seed);
   check_real_options(vm);
-  if (!spec.out.empty()) check_output_path("--out", spec.out, {config});
+  if (!spec.out.empty() && !estimate) check_output_path("--out", spec.out, {config});
   spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
+  if (estimate) {
+    std::printf("%.0f\n", std::ceil(algorithm.estimated_seconds(vm, spec)));
+    return 0;
+  }
   try {
     algorithm.run(vm, spec);
   } catch (const Divergence&) {
