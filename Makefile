@@ -170,7 +170,21 @@ reproduce: deps
 	@$(MAKE) --no-print-directory claims
 
 PAPER_RUNS = $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
-runs: $(PAPER_RUNS)
+runs:
+	$(call planned,make runs,$(PAPER_RUNS))
+
+# A long target's plan first, then its runs with a line of overall progress as each one ends
+# (scripts/run-plan): how many of its runs are stored, how many will run and the estimated time
+# at make's -j level, from `micarl train --estimate-seconds` (the cost model). $(1): the target's
+# name, $(2): its runs.
+RUN_PLAN =
+jobs_now = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
+define planned
++@$(MAKE) --no-print-directory $(MICARL)
+@set -o pipefail; { $(foreach r,$(filter-out $(wildcard $(2)),$(2)),s=$$($(MICARL) train --estimate-seconds \
+  $(call train_args,$r)) && echo "$r $$s" &&) true; } | scripts/run-plan start $(BUILD)/run-plan "$(1)" $(words $(2)) $(jobs_now)
++@$(MAKE) --no-print-directory RUN_PLAN=$(BUILD)/run-plan $(2)
+endef
 
 # The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
 # five seeds each (the fp32 side is the paper's configuration itself).
@@ -186,7 +200,9 @@ ABLATIONS := micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.
              micarl-Acrobot-v1-n10-eta1:scale-s micarl-CartPole-v1-n10-eta0.1:E65
 ABLATION_CONFIGS := $(foreach a,$(ABLATIONS),$(subst :,-,$a) $(firstword $(subst :, ,$a)))
 .PHONY: ablations
-ablations: $(call means_of,$(ABLATION_CONFIGS))
+ablations:
+	$(call planned,make ablations,$(call runs_of,$(ABLATION_CONFIGS)))
+	@$(MAKE) --no-print-directory $(call means_of,$(ABLATION_CONFIGS))
 
 # The sweep (Sec. 5): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv, settings from the name.
 SWEEP_N   := 10 20 50
@@ -194,7 +210,8 @@ SWEEP_ETA := 0.01 0.1 0.5 1 5
 SWEEP_E   := 64 128
 SWEEP_RUNS = $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
                $(RESULTS)/runs/sweep/micarl-$e-n$n-eta$x-E$E/seed1.csv))))
-sweep: $(SWEEP_RUNS)
+sweep:
+	$(call planned,make sweep,$(SWEEP_RUNS))
 
 # The trainer's arguments for the run $(1) = $(RESULTS)/runs/NAME/seedK.csv: NAME is a configuration
 # ($(CONFIG_DIR)/NAME.ini) or sweep/micarl-ENV-nN-etaX-EE ($(CONFIG_DIR)/sweep.ini and those settings).
@@ -210,6 +227,7 @@ $(RESULTS)/runs/%.csv: | $(MICARL)
 	@mkdir -p $(@D)
 	@$(if $(filter sweep/%,$(*D)),,test -f $(CONFIG_DIR)/$(*D).ini || { echo "no configuration $(CONFIG_DIR)/$(*D).ini"; exit 2; })
 	$(MICARL) train --stop-with-parent --restart-stale-checkpoint $(call train_args,$@) --out $@
+	@$(if $(RUN_PLAN),scripts/run-plan progress $(RUN_PLAN))
 
 # Mean and standard deviation over the five seeds of a configuration.
 $(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
@@ -240,7 +258,7 @@ FIGURE_CONFIGS_n    := $(N_CONFIGS)
 GNUPLOT_VARS = best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
   best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
-MAKE_BINARY := $(MAKE) --no-print-directory -s $(BUILD)/micarl >&2 && echo $(BUILD)/micarl
+MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values
 figures: $(FIGURES:%=figure-%)
 $(FIGURES:%=figure-%): figure-%: deps
