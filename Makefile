@@ -57,6 +57,7 @@ help:
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
+	@echo "make test-pipeline runs killed and resumed, figures from a fixture tree, a malformed result (CI)"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
 	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
@@ -318,6 +319,14 @@ selected_runs = $(call uniq,$(shell set -- $(foreach r,$(RUNS),$(call run_name,$
 uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(1))))
 missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
 print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
+
+# The pipeline from runs to figures on a tiny set, for real (tests/pipeline/run): make runs killed
+# with SIGKILL and run again gives the files of an uninterrupted run; make figures from a fixture
+# tree draws without training and names a missing run; a malformed result is refused by name.
+.PHONY: test-pipeline
+test-pipeline: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@tests/pipeline/run $(BUILD)/micarl
 
 .PHONY: list-runs list-all-runs slurm parallel test-scaleout
 list-runs:
