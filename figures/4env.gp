@@ -33,7 +33,9 @@ do for [k = 1:4] {
        mean("dqn-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_dqn title "DQN".seeds_note("dqn-".env), \
        mean("a2c-".env) using (million_steps(0)):(lo(baseline_reward)):(hi(baseline_reward)) with filledcurves lc rgb color_a2c notitle, \
        mean("a2c-".env) using (million_steps(0)):(mid(baseline_reward)) with lines lw 2 lc rgb color_a2c title "A2C".seeds_note("a2c-".env), \
-       NaN with lines lw 2 lc rgb color_micarl title not_run(m, "MicaRL")
+       NaN with lines lw 2 lc rgb color_micarl title not_run(m, "MicaRL"), \
+       NaN with lines lw 2 lc rgb color_dqn title not_run("dqn-".env, "DQN"), \
+       NaN with lines lw 2 lc rgb color_a2c title not_run("a2c-".env, "A2C")
   set title env." - loss"
   set logscale y
   plot mean(m) using (million_steps(0)):(mid("loss")) with lines lw 2 lc rgb color_micarl title "MicaRL", \
