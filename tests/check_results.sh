@@ -15,8 +15,10 @@ shift
 [[ $# -gt 0 ]] || set -- sample
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-isa_of() { awk -F' = ' '$1 == "isa" { print $2 }'; }
-binary_isa=$("$micarl" build-info | isa_of)
+# What decides the arithmetic: the compiler and the target it compiled for (-march, as the
+# compiler resolved it: "znver3" for -march=native on this machine, "x86-64-v3" for ARCH=...).
+target_of() { awk -F' = ' '$1 == "compiler" { c = $2 } $1 == "march" { m = $2 } END { print m " (" c ")" }'; }
+binary_target=$("$micarl" build-info | target_of)
 same=0 differ=0 skipped=0
 
 # The stored rows without the `seconds` column (wall time differs on every run), the first
@@ -52,11 +54,11 @@ command_of() {
 
 # check RESULT [ROWS]: run it again (its first ROWS iterations only, when given) and compare.
 check() {
-  local result=$1 rows=${2:-} provenance=${1%.csv}.provenance limit="" stored_isa
+  local result=$1 rows=${2:-} provenance=${1%.csv}.provenance limit="" stored_target
   if [[ -f $provenance ]]; then
-    stored_isa=$(isa_of < "$provenance")
-    if [[ $stored_isa != "$binary_isa" ]]; then
-      echo "$result: skipped (stored by a binary for $stored_isa; this one is for $binary_isa, so equal bytes are not expected)"
+    stored_target=$(target_of < "$provenance")
+    if [[ $stored_target != "$binary_target" ]]; then
+      echo "$result: skipped (stored by a binary for $stored_target; this one is for $binary_target, so equal bytes are not expected)"
       skipped=$((skipped + 1))
       return
     fi

@@ -41,8 +41,8 @@ TEST_CASE("check-results names the first row that differs, exits 1, and skips an
   CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
   CHECK(read_text("build/test_check_results/out").find("check-results: 0 same, 1 differ, 0 skipped") != std::string::npos);
   // Stored by a binary for another instruction set: equal bytes are not expected, so it is skipped.
-  { std::ofstream(dir + "/seed1.provenance") << "isa = aarch64+sve\n"; }
+  { std::ofstream(dir + "/seed1.provenance") << "compiler = g++ 12.2.0\nmarch = armv8-a\n"; }
   CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") == 0);
-  CHECK(read_text("build/test_check_results/out").find("skipped (stored by a binary for aarch64+sve") != std::string::npos);
+  CHECK(read_text("build/test_check_results/out").find("skipped (stored by a binary for armv8-a (g++ 12.2.0)") != std::string::npos);
   fs::remove_all("build/test_check_results");
 }
