@@ -106,7 +106,7 @@ $(BUILD)/obj/%.o: %.cpp
 
 # The suite ends with doctest's summary and a plain "N passed, N failed" line.
 test: deps
-	@$(MAKE) --no-print-directory $(BUILD)/tests $(BUILD)/micarl
+	@$(MAKE) --no-print-directory -j$(JOBS) $(BUILD)/tests $(BUILD)/micarl
 	@set -o pipefail; $(BUILD)/tests | tee $(BUILD)/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
 	       END { printf "tests: %d passed, %d failed\n", p, f }' $(BUILD)/tests.log; exit $$status
