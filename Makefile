@@ -51,6 +51,7 @@ help:
 	@echo "make bench         single-thread speed figures, one 'bench: NAME VALUE UNIT' line each"
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
+	@echo "make figures       every figure as PNG and PDF, drawn from what is stored (seconds, no training)"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4),"
 	@echo "                   figure-final (each seed's final reward, IQM and interval); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
