@@ -90,14 +90,23 @@ $(BUILD)/bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 
 # The provenance of every stored result (src/provenance.cpp) names the source this binary was built
-# from: its object is rebuilt whenever another one is, with the commit, whether src/, envs/ or this
-# Makefile had uncommitted changes, a hash of those files, the flags and what -march=native meant.
+# from: the commit, whether src/, envs/ or this Makefile had uncommitted changes, a hash of those
+# files, the flags and what -march=native meant. $(BUILD)/source-id holds the first three and is
+# rewritten only when they change (a commit, an edit), and its object is rebuilt then: so a binary
+# never names a commit older than its source, even when a commit changed no object.
 SOURCE_FILES := $(sort $(wildcard src/*.cpp src/*.hpp envs/*.cpp envs/*.hpp)) Makefile
-$(BUILD)/obj/src/provenance.o: $(filter-out $(BUILD)/obj/src/provenance.o,$(LIB_OBJ)) $(BUILD)/obj/src/main.o
+SOURCE_ID = $(shell git rev-parse HEAD 2>/dev/null || echo unknown) \
+  $(shell git status --porcelain -- src envs Makefile 2>/dev/null | grep -q . && echo yes || echo no) \
+  $(shell cat $(SOURCE_FILES) | sha256sum | cut -c1-64)
+.PHONY: FORCE
+$(BUILD)/source-id: FORCE
+	@mkdir -p $(@D)
+	@echo '$(SOURCE_ID)' | cmp -s - $@ || echo '$(SOURCE_ID)' > $@
+$(BUILD)/obj/src/provenance.o: $(BUILD)/source-id
 $(BUILD)/obj/src/provenance.o: private CPPFLAGS += \
-  -DMICARL_SOURCE_COMMIT='"$(shell git rev-parse HEAD 2>/dev/null || echo unknown)"' \
-  -DMICARL_SOURCE_DIRTY='"$(shell git status --porcelain -- src envs Makefile 2>/dev/null | grep -q . && echo yes || echo no)"' \
-  -DMICARL_SOURCE_SHA256='"$(shell cat $(SOURCE_FILES) | sha256sum | cut -c1-64)"' \
+  -DMICARL_SOURCE_COMMIT='"$(word 1,$(file <$(BUILD)/source-id))"' \
+  -DMICARL_SOURCE_DIRTY='"$(word 2,$(file <$(BUILD)/source-id))"' \
+  -DMICARL_SOURCE_SHA256='"$(word 3,$(file <$(BUILD)/source-id))"' \
   -DMICARL_CXXFLAGS='"$(strip $(CXXFLAGS))"' \
   -DMICARL_MARCH='"$(shell $(CXX) $(CXXFLAGS) -Q --help=target 2>/dev/null | awk '$$1 == "-march=" { print $$2; exit }')"'
 
@@ -298,10 +307,25 @@ paper: deps
 
 # Proof that the stored results come from this code: stored runs run again and compared, every
 # column but `seconds` (tests/check_results.sh). A cheap sample by default; ALL=1 for every run.
-.PHONY: check-results
+.PHONY: check-results provenance print-train-args
 check-results: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
+
+# A stored run without its provenance file (stored before they existed) is run again in full and
+# compared like check-results; when the bytes are the same, the re-run's provenance goes beside it,
+# saying so. One rule per such run, so that `make -j2 provenance` runs two at once.
+UNPROVEN_RUNS = $(foreach r,$(sort $(wildcard $(RESULTS)/runs/*/seed*.csv $(RESULTS)/runs/sweep/*/seed*.csv)),\
+  $(if $(wildcard $(r:.csv=.provenance)),,$r))
+provenance: $(UNPROVEN_RUNS:.csv=.provenance)
+	@echo "provenance: every stored run under $(RESULTS)/runs has its provenance file"
+$(RESULTS)/runs/%.provenance: | $(MICARL)
+	@tests/check_results.sh $(MICARL) --write-provenance $(RESULTS)/runs/$*.csv
+
+# The trainer's arguments for the stored run RUN=$(RESULTS)/runs/.../seedK.csv (the run rule's own),
+# for tests/check_results.sh.
+print-train-args:
+	@echo $(call train_args,$(RUN))
 
 # ---------------------------------------------------------------------------------------------
 # Past one machine (REPRODUCE.md, "Running on a cluster"): the same runs by Slurm or by GNU parallel

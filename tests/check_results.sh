@@ -3,12 +3,14 @@
 # again by this binary, into a scratch folder, and compared with what is stored, every column
 # but `seconds`, byte for byte: one line per run, `same` or `differs from row K`, and exit 1 on
 # any difference.
-#   tests/check_results.sh MICARL [sample | all | RESULT[:ROWS]...]
+#   tests/check_results.sh MICARL [--write-provenance] [sample | all | RESULT[:ROWS]...]
 # `sample` (the default) is a cheap sample: every A2C run, one DQN run, MicaRL CartPole n = 10 seed 1, and the
 # first iterations of one n = 50 run (compared row by row with the stored rows); `all`: every
 # stored run, in full (hours); RESULT:ROWS checks those files (the first ROWS rows only). A run whose provenance names another instruction set than this
 # binary's is skipped with a note: byte equality is not expected across instruction sets (the
-# compiler vectorises differently), so it proves nothing either way.
+# compiler vectorises differently), so it proves nothing either way. --write-provenance (make
+# provenance): a run compared in full and found the same, with no provenance file beside it, gets
+# the re-run's, marked as such.
 set -uo pipefail
 micarl=$1
 shift
@@ -36,20 +38,10 @@ first_difference() {
        END { if (!found && m < n) print m + 1 }' "$1" "$2"
 }
 
-# The command line that made RESULT: the Makefile's rules, from the path.
-#   results/runs/CONFIG/seedK.csv              -> --config configs/CONFIG.ini --seed K
-#   results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv -> configs/sweep.ini and the name's settings
+# The command line that made RESULT = DIR/runs/NAME/seedK.csv: the Makefile's run rule's own
+# arguments (make print-train-args), with DIR as the results folder.
 command_of() {
-  local result=$1 dir seed
-  dir=$(basename "$(dirname "$result")")
-  seed=${result##*/seed}
-  seed=${seed%.csv}
-  if [[ $result == */runs/sweep/* ]]; then
-    IFS=- read -r _ env version n eta epochs <<< "$dir"
-    echo "train --config configs/sweep.ini --seed $seed --env $env-$version --n ${n#n} --eta ${eta#eta} --epochs ${epochs#E}"
-  else
-    echo "train --config configs/$dir.ini --seed $seed"
-  fi
+  echo "train $(make -s --no-print-directory print-train-args RESULTS="${1%%/runs/*}" RUN="$1")"
 }
 
 # check RESULT [ROWS]: run it again (its first ROWS iterations only, when given) and compare.
@@ -80,6 +72,13 @@ check() {
   if [[ -z $line ]]; then
     echo "$result: same${rows:+ (its first $rows rows)}"
     same=$((same + 1))
+    if [[ -n $write_provenance && -z $rows && ! -f $provenance ]]; then
+      { echo "# This result was stored before provenance files existed. make provenance ran it again with the"
+        echo "# binary below and got the same bytes (every column but seconds): what follows is that re-run's."
+        echo "stored_as = $result"
+        grep -v '^#' "$scratch/run.provenance"; } > "$provenance.partial.tmp" && mv "$provenance.partial.tmp" "$provenance"
+      echo "$provenance: written"
+    fi
   else
     if ((line == 1)); then echo "$result: differs in its header"; else echo "$result: differs from row $((line - 1))"; fi
     differ=$((differ + 1))
@@ -87,6 +86,11 @@ check() {
   rm -f "$scratch/run.csv" "$scratch/run.provenance"
 }
 
+write_provenance=""
+if [[ $1 == --write-provenance ]]; then
+  write_provenance=1
+  shift
+fi
 if [[ $1 == all ]]; then
   while read -r result; do check "$result"; done < <(find results/runs -name 'seed*.csv' | LC_ALL=C sort)
 elif [[ $1 == sample ]]; then

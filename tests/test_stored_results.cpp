@@ -46,3 +46,35 @@ TEST_CASE("check-results names the first row that differs, exits 1, and skips an
   CHECK(read_text("build/test_check_results/out").find("skipped (stored by a binary for armv8-a (g++ 12.2.0)") != std::string::npos);
   fs::remove_all("build/test_check_results");
 }
+
+TEST_CASE("make provenance's check writes a provenance file only for a run that comes back the same") {
+  const std::string dir = "build/test_write_provenance/runs/a2c-CartPole-v1";
+  const std::string stored = "results/runs/a2c-CartPole-v1/seed1";
+  fs::remove_all("build/test_write_provenance");
+  fs::create_directories(dir);
+  // Byte equality is expected only on the instruction set the stored run was made for.
+  run_shell("build/micarl build-info | grep '^march = ' >build/test_write_provenance/march");
+  const std::string stored_march = read_text(stored + ".provenance").substr(read_text(stored + ".provenance").find("\nmarch = ") + 1);
+  if (stored_march.rfind(read_text("build/test_write_provenance/march"), 0) != 0) {
+    MESSAGE("skipped: " << stored << " was made for another instruction set than this binary's");
+    return;
+  }
+  fs::copy_file(stored + ".csv", dir + "/seed1.csv");
+  const std::string check = "tests/check_results.sh build/micarl --write-provenance " + dir + "/seed1.csv >build/test_write_provenance/out 2>&1";
+  CHECK(run_shell(check) == 0);
+  CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: same") != std::string::npos);
+  const std::string written = read_text(dir + "/seed1.provenance");
+  CHECK(written.find("stored_as = " + dir + "/seed1.csv") != std::string::npos);
+  CHECK(written.find("\nsource_commit = ") != std::string::npos);
+  CHECK(written.find("\nwall_seconds = ") != std::string::npos);
+  // A run that does not come back the same gets none.
+  fs::remove(dir + "/seed1.provenance");
+  std::string text = read_text(stored + ".csv");
+  const size_t last_row = text.rfind('\n', text.size() - 2) + 1;
+  text[text.find(',', last_row) + 1] = text[text.find(',', last_row) + 1] == '9' ? '8' : '9';  // its steps column
+  { std::ofstream(dir + "/seed1.csv") << text; }
+  CHECK(run_shell(check) != 0);
+  CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: differs from row 100") != std::string::npos);
+  CHECK(!fs::exists(dir + "/seed1.provenance"));
+  fs::remove_all("build/test_write_provenance");
+}
