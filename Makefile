@@ -312,15 +312,16 @@ check-results: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
 
-# A stored run without its provenance file (stored before they existed) is run again in full and
-# compared like check-results; when the bytes are the same, the re-run's provenance goes beside it,
-# saying so. One rule per such run, so that `make -j2 provenance` runs two at once.
+# A stored run without its provenance file (stored before they existed), or whose provenance names a
+# build with uncommitted changes, is run again in full and compared like check-results; when the
+# bytes are the same, the re-run's provenance goes beside it, saying so. One rule per such run, so
+# that `make -j2 provenance` runs two at once.
 UNPROVEN_RUNS = $(foreach r,$(sort $(wildcard $(RESULTS)/runs/*/seed*.csv $(RESULTS)/runs/sweep/*/seed*.csv)),\
-  $(if $(wildcard $(r:.csv=.provenance)),,$r))
-provenance: $(UNPROVEN_RUNS:.csv=.provenance)
-	@echo "provenance: every stored run under $(RESULTS)/runs has its provenance file"
-$(RESULTS)/runs/%.provenance: | $(MICARL)
-	@tests/check_results.sh $(MICARL) --write-provenance $(RESULTS)/runs/$*.csv
+  $(if $(wildcard $(r:.csv=.provenance)),$(if $(shell grep -l '^source_uncommitted_changes = yes' $(r:.csv=.provenance)),$r),$r))
+provenance: $(UNPROVEN_RUNS:%=prove/%)
+	@echo "provenance: every stored run under $(RESULTS)/runs has the provenance of a committed source"
+prove/%: | $(MICARL)
+	@tests/check_results.sh $(MICARL) --write-provenance $*
 
 # The trainer's arguments for the stored run RUN=$(RESULTS)/runs/.../seedK.csv (the run rule's own),
 # for tests/check_results.sh.

@@ -9,8 +9,8 @@
 # stored run, in full (hours); RESULT:ROWS checks those files (the first ROWS rows only). A run whose provenance names another instruction set than this
 # binary's is skipped with a note: byte equality is not expected across instruction sets (the
 # compiler vectorises differently), so it proves nothing either way. --write-provenance (make
-# provenance): a run compared in full and found the same, with no provenance file beside it, gets
-# the re-run's, marked as such.
+# provenance): a run compared in full and found the same, with no provenance file beside it or one
+# that names a build with uncommitted changes, gets the re-run's, marked as such.
 set -uo pipefail
 micarl=$1
 shift
@@ -72,9 +72,14 @@ check() {
   if [[ -z $line ]]; then
     echo "$result: same${rows:+ (its first $rows rows)}"
     same=$((same + 1))
-    if [[ -n $write_provenance && -z $rows && ! -f $provenance ]]; then
-      { echo "# This result was stored before provenance files existed. make provenance ran it again with the"
-        echo "# binary below and got the same bytes (every column but seconds): what follows is that re-run's."
+    if [[ -n $write_provenance && -z $rows ]] && ! grep -qs '^source_uncommitted_changes = no' "$provenance"; then
+      { if [[ -f $provenance ]]; then
+          echo "# This result was first made by a build with uncommitted changes (source_sha256 $(awk -F' = ' '$1 == "source_sha256" { print $2 }' "$provenance"))."
+        else
+          echo "# This result was stored before provenance files existed."
+        fi
+        echo "# make provenance ran it again with the binary below and got the same bytes (every column but"
+        echo "# seconds): what follows is that re-run's."
         echo "stored_as = $result"
         grep -v '^#' "$scratch/run.provenance"; } > "$provenance.partial.tmp" && mv "$provenance.partial.tmp" "$provenance"
       echo "$provenance: written"

@@ -67,6 +67,14 @@ TEST_CASE("make provenance's check writes a provenance file only for a run that 
   CHECK(written.find("stored_as = " + dir + "/seed1.csv") != std::string::npos);
   CHECK(written.find("\nsource_commit = ") != std::string::npos);
   CHECK(written.find("\nwall_seconds = ") != std::string::npos);
+  // One that names a build with uncommitted changes is replaced the same way; a clean one stays.
+  { std::ofstream(dir + "/seed1.provenance") << "source_uncommitted_changes = yes\nsource_sha256 = abc\n"; }
+  CHECK(run_shell(check) == 0);
+  CHECK(read_text(dir + "/seed1.provenance").find("first made by a build with uncommitted changes (source_sha256 abc)") != std::string::npos);
+  CHECK(read_text(dir + "/seed1.provenance").find("\nsource_uncommitted_changes = no") != std::string::npos);
+  { std::ofstream(dir + "/seed1.provenance") << "source_uncommitted_changes = no\n"; }
+  CHECK(run_shell(check) == 0);
+  CHECK(read_text(dir + "/seed1.provenance") == "source_uncommitted_changes = no\n");
   // A run that does not come back the same gets none.
   fs::remove(dir + "/seed1.provenance");
   std::string text = read_text(stored + ".csv");
