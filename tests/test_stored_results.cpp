@@ -68,13 +68,16 @@ TEST_CASE("make provenance's check writes a provenance file only for a run that 
   CHECK(written.find("\nsource_commit = ") != std::string::npos);
   CHECK(written.find("\nwall_seconds = ") != std::string::npos);
   // One that names a build with uncommitted changes is replaced the same way; a clean one stays.
-  { std::ofstream(dir + "/seed1.provenance") << "source_uncommitted_changes = yes\nsource_sha256 = abc\n"; }
+  std::string dirty = read_text(stored + ".provenance");
+  dirty.replace(dirty.find("source_uncommitted_changes = no"), 31, "source_uncommitted_changes = yes");
+  dirty.replace(dirty.find("source_sha256 = ") + 16, 64, std::string(64, 'a'));
+  { std::ofstream(dir + "/seed1.provenance") << dirty; }
   CHECK(run_shell(check) == 0);
-  CHECK(read_text(dir + "/seed1.provenance").find("first made by a build with uncommitted changes (source_sha256 abc)") != std::string::npos);
+  CHECK(read_text(dir + "/seed1.provenance").find("first made by a build with uncommitted changes (source_sha256 " + std::string(64, 'a') + ")") != std::string::npos);
   CHECK(read_text(dir + "/seed1.provenance").find("\nsource_uncommitted_changes = no") != std::string::npos);
-  { std::ofstream(dir + "/seed1.provenance") << "source_uncommitted_changes = no\n"; }
+  fs::copy_file(stored + ".provenance", dir + "/seed1.provenance", fs::copy_options::overwrite_existing);
   CHECK(run_shell(check) == 0);
-  CHECK(read_text(dir + "/seed1.provenance") == "source_uncommitted_changes = no\n");
+  CHECK(read_text(dir + "/seed1.provenance") == read_text(stored + ".provenance"));
   // A run that does not come back the same gets none.
   fs::remove(dir + "/seed1.provenance");
   std::string text = read_text(stored + ".csv");
