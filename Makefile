@@ -283,10 +283,10 @@ $(FIGURES:%=figure-%): figure-%: deps
 # results/final.csv and final_seeds.csv (the final values of every stored configuration), unless
 # results/final.sources shows that the stored runs are the ones they were computed from.
 final-values:
-	@hashes=$$(find results/runs -name 'seed*.csv' | LC_ALL=C sort | xargs -r sha256sum); \
-	if [ ! -f results/final.csv ] || [ "$$hashes" != "$$(cat results/final.sources 2>/dev/null)" ]; then \
+	@runs=$$(find results/runs -name 'seed*.csv' | LC_ALL=C sort); \
+	if [ ! -f results/final.csv ] || scripts/sources changed results/final.sources $$runs; then \
 	  micarl=$$($(MAKE_BINARY)) && $$micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
-	    --results results && echo "$$hashes" > results/final.sources; \
+	    --results results && scripts/sources record results/final.sources $$runs; \
 	fi
 
 # paper/article.pdf, the replication article: its tables are regenerated from results/ into

@@ -25,10 +25,9 @@ for config in "$@"; do
     rm -f "$mean" "$sources"
     continue
   fi
-  hashes=$(sha256sum "${stored[@]}")
-  if [[ -f $mean && -f $sources && $(cat "$sources") == "$hashes" ]]; then continue; fi
+  if [[ -f $mean ]] && ! scripts/sources changed "$sources" "${stored[@]}"; then continue; fi
   [[ -n $micarl ]] || micarl=$(bash -c "$make_binary")
   mkdir -p results/mean
   "$micarl" summarize --out "$mean" "${stored[@]}" > /dev/null
-  echo "$hashes" > "$sources"
+  scripts/sources record "$sources" "${stored[@]}"
 done
