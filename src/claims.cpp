@@ -203,26 +203,13 @@ ClaimCheck evaluate(const CheckRow& row) {
 // ---------------------------------------------------------------------------------------------
 // The authors' own numbers (results/anchors, copied from the project's shared anchors).
 
-// Column `name` of a plain CSV with a header (any column names), or empty if the file or the
-// column is absent.
+// Column `name` of one of the authors' files, or empty if the file or the column is absent (a
+// malformed file is an error naming it, as for our own results).
 std::vector<double> anchor_column(const std::string& path, const std::string& name) {
-  std::ifstream in(path);
-  std::string line;
-  if (!in || !std::getline(in, line)) return {};
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
-  const auto at = std::find(header.begin(), header.end(), name);
-  if (at == header.end()) return {};
-  const size_t column = static_cast<size_t>(at - header.begin());
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::stringstream r(line);
-    std::string cell;
-    for (size_t k = 0; k <= column && std::getline(r, cell, ','); ++k) {}
-    values.push_back(std::strtod(cell.c_str(), nullptr));
-  }
-  return values;
+  if (!file_exists(path)) return {};
+  const ResultsTable table = read_results(path, ResultsKind::any);
+  if (std::find(table.columns.begin(), table.columns.end(), name) == table.columns.end()) return {};
+  return table.values(name);
 }
 
 double last_rows_mean(const std::vector<double>& v, size_t rows = 10) {

@@ -56,6 +56,7 @@ std::vector<std::pair<std::string, std::string>> accepted_headers(ResultsKind ki
 
 // Refuses a header that is not one of `kind`'s, naming those that are.
 void check_header(const std::string& path, const std::string& header, ResultsKind kind) {
+  if (kind == ResultsKind::any) return;
   std::string expected;
   for (const auto& [accepted, what] : accepted_headers(kind)) {
     if (header == accepted) return;
@@ -102,15 +103,22 @@ ResultsTable read_results(const std::string& path, ResultsKind kind) {
   table.path = path;
   std::string line;
   long number = 0;
+  // The authors' files end their lines with CR LF (RFC 4180); ours, and so every run, with LF.
+  const auto end_of_line = [&] {
+    if (kind == ResultsKind::any && !line.empty() && line.back() == '\r') line.pop_back();
+  };
   if (!std::getline(in, line)) fail(path, 1, "empty file (expected the header)");
+  end_of_line();
   ++number;
   if (in.eof()) fail(path, number, "the header has no final newline: the file is cut short");
   table.columns = split_csv_line(line);
   for (const auto& name : table.columns)
-    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
+    if (name.empty() || name.find_first_not_of(kind == ResultsKind::any ? "abcdefghijklmnopqrstuvwxyz_ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                                                         : "abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
       fail(path, number, "bad column name '" + printable(name) + "' in the header");
   check_header(path, line, kind);
   while (std::getline(in, line)) {
+    end_of_line();
     ++number;
     // A run is written row by row: a last line without its newline is a run cut short.
     if (in.eof()) fail(path, number, "the last line has no final newline: the file is cut short");

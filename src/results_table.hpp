@@ -25,7 +25,8 @@ struct ResultsTable {
 // What a file holds: one run, with one of RunLog's headers (RunSchema: MicaRL's nine columns,
 // which the baselines' files written before issue 9 have too, or the baselines' twelve), or a
 // mean over runs, with the mean_columns() of one of those.
-enum class ResultsKind { run, mean };
+// `any`: a plain CSV of numbers under any header of names (the authors' anchors, results/anchors).
+enum class ResultsKind { run, mean, any };
 
 // Reads FILE; throws ResultsFileError("FILE:LINE: ...") for a missing file, a header that is
 // not one of `kind`'s, a wrong column count or a field that is not a number.

@@ -129,3 +129,13 @@ TEST_CASE("the results reader refuses non-finite numbers, padded fields and a la
   CHECK(read_results(write("rt_fine.csv", header() + row1 + "2,20,-3.5e-2,nan,1E3,nan,nan,0,0.2\n")).rows.size() == 2);
   CHECK_THROWS_WITH_AS(read_results("build"), doctest::Contains("build: is a directory"), ResultsFileError);
 }
+
+TEST_CASE("the authors' files (ResultsKind::any): any header of names, the same strict numbers") {
+  const auto anchor = write("rt_anchor.csv", "row,reward_MicaRL,kl_A2C\r\n1,23.77,5.5769e-05\r\n2,21.42,nan\r\n");
+  const ResultsTable t = read_results(anchor, ResultsKind::any);
+  CHECK(t.values("reward_MicaRL") == std::vector<double>{23.77, 21.42});
+  CHECK(std::isnan(t.values("kl_A2C")[1]));
+  CHECK_THROWS_WITH_AS(read_results(anchor), doctest::Contains("bad column name 'reward_MicaRL'"), ResultsFileError);
+  const auto bad = write("rt_anchor_bad.csv", "row,reward_MicaRL\n1,-\n");
+  CHECK_THROWS_WITH_AS(read_results(bad, ResultsKind::any), doctest::Contains("rt_anchor_bad.csv:2: column 'reward_MicaRL'"), ResultsFileError);
+}
