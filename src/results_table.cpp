@@ -10,8 +10,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 #include <utility>
 
@@ -217,5 +219,29 @@ double window_mean(const ResultsTable& run, const std::string& column, long firs
 }
 
 double final_value(const ResultsTable& run, const std::string& column) { return window_mean(run, column, -kFinalRows, 0); }
+
+std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir) {
+  static const std::regex seed_file("seed([0-9]+)\\.csv");
+  std::vector<std::pair<int, std::string>> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && std::regex_match(name, m, seed_file)) files.emplace_back(std::stoi(m[1]), entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(runs_dir)) throw std::invalid_argument("--results: no directory " + runs_dir);
+  std::map<std::string, std::vector<std::pair<int, std::string>>> found;
+  for (const auto& entry : fs::recursive_directory_iterator(runs_dir))
+    if (entry.is_directory()) {
+      auto files = seed_files_in(entry.path().string());
+      if (!files.empty()) found[fs::relative(entry.path(), runs_dir).generic_string()] = std::move(files);
+    }
+  return found;
+}
 
 }  // namespace micarl

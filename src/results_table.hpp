@@ -1,8 +1,10 @@
 // Reading stored results files back: a strict CSV reader for the RunLog schemas (MicaRL's and
 // the baselines'), and the mean and standard deviation over seeds that the figures draw.
 #pragma once
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace micarl {
@@ -49,5 +51,12 @@ double window_mean(const ResultsTable& run, const std::string& column, long firs
 // A run's final value of COLUMN: the mean of its last 10 rows (the last 100 000 steps).
 constexpr long kFinalRows = 10;
 double final_value(const ResultsTable& run, const std::string& column);
+
+// The seedK.csv files directly in DIR, as (K, path), in seed order.
+std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir);
+// Every configuration under RUNS_DIR: a directory holding seedK.csv files (the sweep's are one
+// level deeper), named by its path below RUNS_DIR, with its runs in seed order. Throws
+// std::invalid_argument when RUNS_DIR is not a directory.
+std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir);
 
 }  // namespace micarl

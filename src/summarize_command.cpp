@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <regex>
 
 #include "command_line.hpp"
 #include "input_checks.hpp"
@@ -72,33 +71,6 @@ void print_final_values(const std::string& config, const std::vector<ResultsTabl
                 csv_number(f.summary.iqm).c_str(), csv_number(f.summary.mean_interval.low).c_str(),
                 csv_number(f.summary.mean_interval.high).c_str());
   }
-}
-
-// The seedK.csv files directly in DIR, in seed order.
-std::vector<std::pair<int, std::string>> seed_files_in(const std::filesystem::path& dir) {
-  static const std::regex seed_file("seed([0-9]+)\\.csv");
-  std::vector<std::pair<int, std::string>> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && std::regex_match(name, m, seed_file)) files.emplace_back(std::stoi(m[1]), entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// Every configuration under RUNS_DIR: a directory holding seedK.csv files (the sweep's are one
-// level deeper), named by its path below RUNS_DIR, with its runs in seed order.
-std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(runs_dir)) throw std::invalid_argument("--results: no directory " + runs_dir);
-  std::map<std::string, std::vector<std::pair<int, std::string>>> found;
-  for (const auto& entry : fs::recursive_directory_iterator(runs_dir))
-    if (entry.is_directory()) {
-      auto files = seed_files_in(entry.path());
-      if (!files.empty()) found[fs::relative(entry.path(), runs_dir).generic_string()] = std::move(files);
-    }
-  return found;
 }
 
 // "x [low, high]" with 4 significant digits, for the LaTeX table.
