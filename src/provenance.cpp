@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
 #include <sstream>
 
 #include "cpu_check.hpp"
@@ -132,6 +133,25 @@ std::string provenance_path(const std::string& results_path) {
   if (results_path.size() > ext.size() && results_path.compare(results_path.size() - ext.size(), ext.size(), ext) == 0)
     return results_path.substr(0, results_path.size() - ext.size()) + ".provenance";
   return results_path + ".provenance";
+}
+
+std::map<std::string, std::string> read_provenance(const std::string& path) {
+  std::map<std::string, std::string> values;
+  std::ifstream in(path);
+  const auto trimmed = [](const std::string& s) {
+    const auto first = s.find_first_not_of(" \t\r"), last = s.find_last_not_of(" \t\r");
+    return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+  };
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const std::string text = trimmed(line);
+    if (text.empty() || text[0] == '#') continue;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument(path + ":" + std::to_string(number) + ": not a key = value line");
+    values[trimmed(text.substr(0, eq))] = trimmed(text.substr(eq + 1));
+  }
+  return values;
 }
 
 }  // namespace micarl

@@ -6,6 +6,7 @@
 // on, when it ran and for how long, and the exact command line. `make check-results` reads
 // `isa` to decide whether a byte-for-byte comparison is expected on this machine.
 #pragma once
+#include <map>
 #include <string>
 
 namespace micarl {
@@ -27,5 +28,10 @@ std::string provenance_text(double wall_seconds, bool resumed);
 
 // RESULT.csv -> RESULT.provenance (any other name: NAME.provenance).
 std::string provenance_path(const std::string& results_path);
+
+// A provenance file read back: its `key = value` lines (spaces around both trimmed; blank lines
+// and `#` comments skipped). Empty when the file does not exist; a line without "=" throws
+// std::invalid_argument("FILE:LINE: ...").
+std::map<std::string, std::string> read_provenance(const std::string& path);
 
 }  // namespace micarl
