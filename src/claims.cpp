@@ -19,6 +19,7 @@
 #include "input_checks.hpp"
 #include "latex.hpp"
 #include "output_file.hpp"
+#include "report.hpp"
 #include "results_table.hpp"
 #include "seed_statistics.hpp"
 
@@ -454,8 +455,8 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
                         "", ""};
     ClaimCheck epochs{"C5", "E = 64 and E = 128 give similar results",
                       "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%", "", ""};
-    const std::vector<int> ns = {10, 20, 50};
-    const std::vector<std::string> etas = {"0.01", "0.1", "0.5", "1", "5"};
+    const std::vector<int>& ns = kSweepN;
+    const std::vector<std::string>& etas = kSweepEta;
     const std::vector<std::string> envs = {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"};
     std::string missing;
     std::map<std::string, double> final_reward;
@@ -465,8 +466,8 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
     for (const auto& env : envs)
       for (int n : ns)
         for (const auto& eta : etas)
-          for (int e : {64, 128}) {
-            const SeedCurves c = load(in.results_dir, "sweep/micarl-" + env + "-n" + std::to_string(n) + "-eta" + eta + "-E" + std::to_string(e), {1});
+          for (int e : kSweepEpochs) {
+            const SeedCurves c = load(in.results_dir, sweep_config(env, n, eta, e), {1});
             if (!c.complete()) {
               missing = c.missing;
               continue;
@@ -518,6 +519,10 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
   return out;
 }
 
+std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs) {
+  return "sweep/micarl-" + env + "-n" + std::to_string(n) + "-eta" + eta + "-E" + std::to_string(epochs);
+}
+
 namespace {
 
 // "envs1" -> the choice in words.
@@ -566,10 +571,6 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
   return out;
 }
 
-namespace {
-
-// "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
-// provisional (...)".
 std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
   int holds = 0, fails = 0, inconclusive = 0, not_run = 0, provisional = 0;
   for (const auto& c : checks) {
@@ -588,8 +589,6 @@ std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
   if (provisional) s += "; " + std::to_string(provisional) + " of these verdicts are provisional (some seeds still missing)";
   return s;
 }
-
-}  // namespace
 
 std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations) {
   std::ostringstream md;
@@ -692,18 +691,46 @@ int claims_command(int argc, char** argv) {
       "best", po::value(&best)->multitoken()->required(), "ENV=nN-etaX, the paper's best MicaRL setting per environment")(
       "ablation", po::value(&in.ablations)->multitoken(), "CONFIG:SUFFIX, a choice compared: CONFIG against CONFIG-SUFFIX")(
       "out", po::value(&out)->default_value(""), "Markdown file (default: standard output)")(
-      "latex", po::value<std::string>(), "also the same tables as a LaTeX fragment (paper/)");
+      "latex", po::value<std::string>(), "also the same tables as a LaTeX fragment (paper/)")(
+      "report", po::value<std::string>(), "also rewrite the generated blocks of this Markdown file (REPRODUCE.md)")(
+      "check-report", po::value<std::string>(),
+      "instead: write nothing, exit 1 if a generated block of this file (or the --out file) is not what the stored "
+      "results give");
   po::variables_map vm;
   if (!parse_command_line(argc, argv, options, vm)) return 0;
   check_inputs(in, best);
-  if (!out.empty()) check_output_path("--out", out, {});
-  const std::string latex = vm.count("latex") ? vm["latex"].as<std::string>() : "";
-  if (!latex.empty()) check_output_path("--latex", latex, {});
+  const auto given = [&vm](const char* name) { return vm.count(name) ? vm[name].as<std::string>() : std::string(); };
+  const std::string latex = given("latex"), report_path = given("report"), check_path = given("check-report");
+  if (!report_path.empty() && !check_path.empty()) throw std::invalid_argument("--report and --check-report exclude each other");
+  if (check_path.empty()) {
+    if (!out.empty()) check_output_path("--out", out, {});
+    if (!latex.empty()) check_output_path("--latex", latex, {});
+    if (!report_path.empty()) check_output_path("--report", report_path, {});
+  }
+  // The report's markers are checked before the (slower) verdicts.
+  const std::string report_option = check_path.empty() ? "--report" : "--check-report";
+  const std::string report_file = check_path.empty() ? report_path : check_path;
+  const std::string report_text = report_file.empty() ? "" : read_report_file(report_option, report_file);
+  const Report report = parse_report(report_file, report_text);
   const auto checks = evaluate_claims(in);
   const auto ablations = evaluate_ablations(in);
+  const ReportSources sources{checks, ablations, in};
   const std::string md = claims_markdown(checks, ablations);
+  std::vector<std::string> stale;  // the blocks of the report that differ from the new ones
+  const std::string rendered = render_report(report, sources, &stale);  // before any write: a bad block writes nothing
+  if (!check_path.empty()) {  // --check-report: one line per stale file or block, nothing written
+    bool current = stale.empty();
+    if (!out.empty() && (!std::ifstream(out) || read_report_file("--out", out) != md)) {
+      std::cout << stale_line(out, "the claims report") << "\n";
+      current = false;
+    }
+    for (const auto& block : stale) std::cout << stale_line(check_path, "the generated block '" + block + "'") << "\n";
+    if (stale.empty()) std::cout << check_path << ": every generated block is current\n";
+    return current ? 0 : 1;
+  }
   if (!out.empty()) write_file_atomically(out, md);  // checked to the last byte: a full disk leaves the old report
   if (!latex.empty()) write_file_atomically(latex, claims_latex(checks, ablations));
+  if (!report_path.empty() && !stale.empty()) write_file_atomically(report_path, rendered);  // unchanged: left alone
   std::cout << md;
   return 0;
 }

@@ -39,13 +39,26 @@ struct ClaimInputs {
   std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
 };
 
+// The grid of `make sweep` (Sec. 5, claim C5): seed 1 of every n, eta and E (epochs) per environment,
+// stored as RESULTS/runs/sweep_config(...)/seed1.csv.
+inline const std::vector<int> kSweepN = {10, 20, 50};
+inline const std::vector<std::string> kSweepEta = {"0.01", "0.1", "0.5", "1", "5"};  // as the Makefile spells them
+inline const std::vector<int> kSweepEpochs = {64, 128};
+// "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
+std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);
+
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
 std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
+// "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
+// provisional (...)" (without a final period).
+std::string verdict_summary(const std::vector<ClaimCheck>& checks);
 std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
 // The same rows as LaTeX longtables (booktabs), for paper/article.tex.
 std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
 
 // argv[0] is "claims": --results DIR --best ENV=nN-etaX ... [--ablation CONFIG:SUFFIX ...] --out FILE.md
+// [--report REPORT.md | --check-report REPORT.md] (the generated blocks of src/report.hpp: rewritten,
+// or compared with --out's file too, exit 1 when one is stale).
 int claims_command(int argc, char** argv);
 
 }  // namespace micarl
