@@ -1,0 +1,222 @@
+// The generated blocks of the report (src/report.hpp), on a hand-made results tree whose numbers
+// are known: each kind's rendering, the text around the blocks kept, the marker errors, and
+// `claims --report` / `--check-report` end to end.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "cli_helpers.hpp"
+#include "report.hpp"
+#include "run_log.hpp"
+
+using namespace micarl;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRoot = "build/test_report";
+
+// One run of 20 rows that all hold these values: its final values are these values.
+void write_run(const std::string& config, int seed, double reward, double eval_reward = 300, double loss = 0.25,
+               double entropy = 0.5, double kl = 0.125) {
+  const std::string dir = kRoot + "/runs/" + config;
+  fs::create_directories(dir);
+  std::ofstream f(dir + "/seed" + std::to_string(seed) + ".csv");
+  f << RunLog::header() << "\n";
+  for (int row = 1; row <= 20; ++row)
+    f << row << "," << row * 10000 << "," << reward << "," << eval_reward << "," << loss << "," << entropy << "," << kl
+      << ",10,1.0\n";
+}
+
+// RUN's provenance file: a comment, then `lines`.
+void write_provenance(const std::string& config, int seed, const std::string& lines) {
+  std::ofstream(kRoot + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance") << "# by hand\n" << lines;
+}
+
+// The fixture tree, once: MicaRL CartPole on five seeds (final rewards 401..405), DQN CartPole on
+// seeds 1, 2 and 4 (no entropy or KL, as DQN), A2C CartPole not stored, two settings of the sweep,
+// and provenance files for some of the runs.
+const std::string& fixture() {
+  static const bool made = [] {
+    fs::remove_all(kRoot);
+    const std::string micarl = "micarl-CartPole-v1-n10-eta0.1", dqn = "dqn-CartPole-v1";
+    for (int seed = 1; seed <= 5; ++seed) write_run(micarl, seed, 400 + seed);
+    for (int seed : {1, 2, 4}) write_run(dqn, seed, 100 * seed, 200, 0.25, NAN, NAN);
+    write_run("sweep/micarl-CartPole-v1-n10-eta0.1-E64", 1, 500);
+    write_run("sweep/micarl-CartPole-v1-n50-eta5-E128", 1, 123.5);
+    const double walls[] = {30, 31, 35, 210};
+    for (int seed = 1; seed <= 4; ++seed)
+      write_provenance(micarl, seed, "cpu = Test CPU A\nwall_seconds = " + std::to_string(walls[seed - 1]) + "\nresumed_from_checkpoint = no\n");
+    write_provenance(micarl, 5, "cpu = Test CPU C\n");  // no wall time: stored without provenance
+    write_provenance(dqn, 1, "cpu = Test CPU B\nwall_seconds = 7200\nresumed_from_checkpoint = no\n");
+    write_provenance(dqn, 2, "cpu = Test CPU B\nwall_seconds = 3600.0\nresumed_from_checkpoint = yes\n");
+    return true;
+  }();
+  (void)made;
+  return kRoot;
+}
+
+ClaimInputs inputs() {
+  ClaimInputs in;
+  in.results_dir = fixture();
+  in.best = {{"CartPole-v1", "n10-eta0.1"}, {"Acrobot-v1", "n50-eta1"}, {"Pendulum-v1", "n50-eta0.1"},
+             {"MountainCar-v0", "n50-eta0.1"}};
+  return in;
+}
+
+// A block rendered from the fixture.
+std::string rendered(const std::string& kind, const std::vector<std::string>& args) {
+  const ClaimInputs in = inputs();
+  const auto checks = evaluate_claims(in);
+  const std::vector<AblationCheck> ablations;
+  return render_block(kind, args, {checks, ablations, in});
+}
+
+// The message of the std::invalid_argument that parsing TEXT (as "R.md") throws.
+std::string parse_error(const std::string& text) {
+  try {
+    parse_report("R.md", text);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::string kBest = "--best CartPole-v1=n10-eta0.1 Acrobot-v1=n50-eta1 Pendulum-v1=n50-eta0.1 MountainCar-v0=n50-eta0.1";
+
+}  // namespace
+
+TEST_CASE("final-values: mean ± std and each seed's final reward, '3 of 5' seeds, 'not run', '–' for a NaN column") {
+  CHECK(rendered("final-values", {"micarl-CartPole-v1-n10-eta0.1", "dqn-CartPole-v1", "a2c-CartPole-v1"}) ==
+        "| configuration | seeds | final reward: mean ± std | per seed | final evaluation reward | final loss | final "
+        "entropy | final KL |\n"
+        "|---|---|---|---|---|---|---|---|\n"
+        "| `micarl-CartPole-v1-n10-eta0.1` | 5 | 403 ± 1.4 | 401, 402, 403, 404, 405 | 300 ± 0 | 0.25 ± 0 | 0.5 ± 0 | 0.125 ± 0 |\n"
+        "| `dqn-CartPole-v1` | 3 of 5 | 233.3 ± 1.2e+02 | 100, 200, –, 400, – | 200 ± 0 | 0.25 ± 0 | – | – |\n"
+        "| `a2c-CartPole-v1` | not run | not run | not run | not run | not run | not run | not run |\n");
+  CHECK_THROWS_WITH_AS(rendered("final-values", {}), doctest::Contains("final-values takes the configurations"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("sweep: seed 1's final reward over eta by (n, E), '–' where not stored, and how many of the 30 are") {
+  const std::string table = rendered("sweep", {"CartPole-v1"});
+  CHECK(table.rfind("| eta | n = 10, E = 64 | n = 10, E = 128 | n = 20, E = 64 | n = 20, E = 128 | n = 50, E = 64 | n = 50, "
+                    "E = 128 |\n|---|---|---|---|---|---|---|\n| 0.01 | – | – | – | – | – | – |\n| 0.1 | 500 | – | – | – | – | – |\n",
+                    0) == 0);
+  CHECK(table.find("\n| 5 | – | – | – | – | – | 123.5 |\n\n2 of 30 settings stored.\n") != std::string::npos);
+  CHECK(rendered("sweep", {"Acrobot-v1"}).find("\n0 of 30 settings stored.\n") != std::string::npos);
+  CHECK_THROWS_WITH_AS(rendered("sweep", {"Nope-v0"}), "sweep: unknown environment 'Nope-v0'", std::invalid_argument);
+}
+
+TEST_CASE("cost: per class of runs, median (min–max) and total wall time from the provenance files, the CPUs and the resumed runs") {
+  CHECK(rendered("cost", {}) ==
+        "| runs of | stored | with provenance | wall time per run: median (min–max) | total |\n"
+        "|---|---|---|---|---|\n"
+        "| `dqn-CartPole-v1` | 3 | 2 | 90.0 min (60.0 min–2.0 h) | 3.0 h |\n"
+        "| `micarl-CartPole-v1-n10-eta0.1` | 5 | 4 | 33 s (30 s–3.5 min) | 5.1 min |\n"
+        "| `sweep micarl-CartPole-v1-n10-E64` | 1 | 0 | – | – |\n"
+        "| `sweep micarl-CartPole-v1-n50-E128` | 1 | 0 | – | – |\n"
+        "| **all** | 10 | 6 | 2.0 min (30 s–2.0 h) | 3.1 h |\n"
+        "\n"
+        "CPUs: Test CPU A (4 runs), Test CPU B (2 runs). 1 run resumed from a checkpoint: the wall time of each is that "
+        "of its last part only.\n");
+  CHECK_THROWS_WITH_AS(rendered("cost", {"x"}), "cost takes no arguments (got 'x')", std::invalid_argument);
+}
+
+TEST_CASE("summary and verdicts: the counts of results/claims.md and the rows of the claims asked for, verdict in bold") {
+  const ClaimInputs in = inputs();
+  const auto checks = evaluate_claims(in);
+  CHECK(rendered("summary", {}) == verdict_summary(checks) + ".\n");
+  std::string rows = "| claim | statement | measured | verdict |\n|---|---|---|---|\n";
+  int shown = 0;
+  for (const auto& c : checks)
+    if (c.claim == "C1" || c.claim == "C5") rows += "| " + c.claim + " | " + c.what + " | " + c.measured + " | **" + c.verdict + "** |\n", ++shown;
+  CHECK(shown > 2);
+  CHECK(rendered("verdicts", {"C5", "C1"}) == rows);  // in the checks' order
+  CHECK_THROWS_WITH_AS(rendered("verdicts", {"C1", "C9"}), "verdicts: no check of claim 'C9'", std::invalid_argument);
+}
+
+TEST_CASE("a report keeps every byte outside its blocks and its marker lines; a block's old lines are replaced") {
+  const ClaimInputs in = inputs();
+  const auto checks = evaluate_claims(in);
+  const std::vector<AblationCheck> ablations;
+  const ReportSources sources{checks, ablations, in};
+  const std::string before = "# Title\r\n\ntrailing spaces   \n  <!-- begin generated: summary -->\nold line\nanother\n"
+                             "<!-- end generated -->\nbetween\n<!-- begin generated:   sweep    CartPole-v1 -->\n"
+                             "<!-- end generated -->\nno final newline";
+  const Report report = parse_report("R.md", before);
+  std::vector<std::string> stale;
+  const std::string after = render_report(report, sources, &stale);
+  CHECK(after == "# Title\r\n\ntrailing spaces   \n  <!-- begin generated: summary -->\n" + verdict_summary(checks) +
+                     ".\n<!-- end generated -->\nbetween\n<!-- begin generated:   sweep    CartPole-v1 -->\n" +
+                     rendered("sweep", {"CartPole-v1"}) + "<!-- end generated -->\nno final newline");
+  CHECK(stale == std::vector<std::string>{"summary", "sweep CartPole-v1"});
+  // Rendered again: nothing is stale, nothing changes.
+  stale.clear();
+  CHECK(render_report(parse_report("R.md", after), sources, &stale) == after);
+  CHECK(stale.empty());
+  // A file without blocks comes back as it is.
+  CHECK(render_report(parse_report("R.md", "plain\ntext"), sources) == "plain\ntext");
+  // A bad argument names the block's line.
+  CHECK_THROWS_WITH_AS(render_report(parse_report("R.md", "a\n<!-- begin generated: verdicts C9 -->\n<!-- end generated -->\n"), sources),
+                       "R.md:2: verdicts: no check of claim 'C9'", std::invalid_argument);
+}
+
+TEST_CASE("a malformed, unmatched or nested marker or an unknown kind is an error naming FILE:LINE") {
+  const std::string end = "<!-- end generated -->\n";
+  CHECK(parse_error("a\n\n<!-- begin generated: figures x -->\n" + end) ==
+        "R.md:3: unknown generated block 'figures' (known: cost, final-values, summary, sweep, verdicts)");
+  CHECK(parse_error("a\n<!-- begin generated: summary -->\nb\n") == "R.md:2: the block 'summary' begun here has no end marker");
+  CHECK(parse_error("a\nb\n" + end) == "R.md:3: an end marker without a begin marker");
+  CHECK(parse_error("<!-- begin generated: summary -->\n<!-- begin generated: cost -->\n" + end + end) ==
+        "R.md:2: a begin marker inside the block begun at line 1 (blocks do not nest)");
+  CHECK(parse_error("x\n<!-- begin generated: -->\n" + end) == "R.md:2: a begin marker without a KIND");
+  CHECK(parse_error("<!-- begin generated summary -->\n" + end).rfind("R.md:1: a begin marker reads", 0) == 0);
+  CHECK(parse_error("<!-- begin generated: summary -->\n<!-- end generated: summary -->\n").rfind("R.md:2: an end marker reads", 0) == 0);
+}
+
+TEST_CASE("claims --report rewrites the blocks in place; --check-report then says every block is current, and names a tampered one") {
+  const std::string results = fixture(), dir = "build/test_report_cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string report = dir + "/R.md", out = dir + "/claims.md";
+  const std::string text = "# Report\n\n<!-- begin generated: final-values micarl-CartPole-v1-n10-eta0.1 -->\n"
+                           "typed by hand\n<!-- end generated -->\n\nThe end.\n";
+  { std::ofstream(report) << text; }
+  const std::string claims = "build/micarl claims --results " + results + " " + kBest + " --out " + out;
+  REQUIRE(micarl::testing::run_shell(claims + " --report " + report + " >/dev/null 2>" + dir + "/err") == 0);
+  const std::string written = micarl::testing::read_text(report);
+  CHECK(written == "# Report\n\n<!-- begin generated: final-values micarl-CartPole-v1-n10-eta0.1 -->\n" +
+                       rendered("final-values", {"micarl-CartPole-v1-n10-eta0.1"}) + "<!-- end generated -->\n\nThe end.\n");
+  const std::string check = claims + " --check-report " + report + " >" + dir + "/check 2>" + dir + "/err";
+  CHECK(micarl::testing::run_shell(check) == 0);
+  CHECK(micarl::testing::read_text(dir + "/check") == report + ": every generated block is current\n");
+
+  // A tampered block: exit 1, its line, and nothing written.
+  std::string tampered = written;
+  tampered.replace(tampered.find("403 ± 1.4"), 3, "404");
+  { std::ofstream(report) << tampered; }
+  CHECK(micarl::testing::run_shell(check) == 1);
+  CHECK(micarl::testing::read_text(dir + "/check") ==
+        report + ": the generated block 'final-values micarl-CartPole-v1-n10-eta0.1' is not what the stored results give (run make claims)\n");
+  CHECK(micarl::testing::read_text(report) == tampered);
+
+  // A stale --out: its own line, exit 1, not rewritten.
+  { std::ofstream(report) << written; }
+  { std::ofstream(out) << "an old report\n"; }
+  CHECK(micarl::testing::run_shell(check) == 1);
+  CHECK(micarl::testing::read_text(dir + "/check") == out + ": the claims report is not what the stored results give (run make claims)\n" +
+                                                  report + ": every generated block is current\n");
+  CHECK(micarl::testing::read_text(out) == "an old report\n");
+
+  // A malformed marker: exit 2 naming the line, and neither file written.
+  { std::ofstream(report) << "x\n<!-- end generated -->\n"; }
+  CHECK(micarl::testing::run_shell(claims + " --report " + report + " >/dev/null 2>" + dir + "/err") == 2);
+  CHECK(micarl::testing::read_text(dir + "/err").find(report + ":2: an end marker without a begin marker") != std::string::npos);
+  CHECK(micarl::testing::read_text(out) == "an old report\n");
+  CHECK(micarl::testing::run_shell(claims + " --check-report " + dir + "/missing.md >/dev/null 2>" + dir + "/err") == 2);
+  CHECK(micarl::testing::read_text(dir + "/err").find("--check-report " + dir + "/missing.md: No such file or directory") != std::string::npos);
+  fs::remove_all(dir);
+}
