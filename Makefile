@@ -57,7 +57,9 @@ help:
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
-	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv"
+	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
+	@echo "                   and the generated blocks of REPRODUCE.md"
+	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
 	@echo "make test-pipeline runs killed and resumed, figures from a fixture tree, a malformed result (CI)"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
@@ -249,11 +251,18 @@ $(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
 # and the final value of every stored configuration: results/final.csv (mean, median, IQM and
 # the 95% bootstrap interval over seeds, a row per configuration), results/final_seeds.csv (a
 # row per run).
+# The generated blocks of REPRODUCE.md (src/report.hpp) are rewritten from the same stored runs.
+CLAIMS_ARGS = --results results --best $(foreach e,$(ENVS),$e=$(BEST_$e)) --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16)
 claims: | $(BUILD)/micarl
-	$(BUILD)/micarl claims --results results --out results/claims.md \
-	  --best $(foreach e,$(ENVS),$e=$(BEST_$e)) \
-	  --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
+	$(BUILD)/micarl claims $(CLAIMS_ARGS) --out results/claims.md --report REPRODUCE.md > /dev/null
 	@$(MAKE) --no-print-directory final-values
+
+# Whether results/claims.md and every generated block of REPRODUCE.md are what the stored runs
+# give (exit 1 naming each one that is not); writes nothing.
+.PHONY: check-report
+check-report: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@$(BUILD)/micarl claims $(CLAIMS_ARGS) --out results/claims.md --check-report REPRODUCE.md
 
 # Figures are drawn from what is stored, never a run (seconds): figures/stored_means.sh recomputes
 # a configuration's mean curve from its stored seeds when they changed (a curve with fewer than
@@ -298,8 +307,7 @@ paper: deps
 	@$(MAKE) --no-print-directory DEBIAN_PACKAGES="$(TEX_PACKAGES)" deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@mkdir -p paper/generated
-	$(BUILD)/micarl claims --results results --latex paper/generated/claims.tex \
-	  --best $(foreach e,$(ENVS),$e=$(BEST_$e)) --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) > /dev/null
+	$(BUILD)/micarl claims $(CLAIMS_ARGS) --latex paper/generated/claims.tex > /dev/null
 	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
 	  --latex paper/generated/final.tex --results results
 	cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error -quiet article.tex
