@@ -600,12 +600,17 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::ve
           "mean against the default's, the difference of means with its 95% bootstrap interval, and the "
           "probability that a seed of the variant beats a seed of the default. A difference is shown when its "
           "interval excludes 0; a choice **makes a difference** when one of the three does.\n\n"
-       << "| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n";
-    for (const auto& a : ablations)
-      md << "| " << a.choice << " | " << a.baseline << " | " << a.metrics[0] << " | " << a.metrics[1] << " | "
-         << a.metrics[2] << " | **" << a.verdict << "** |\n";
+       << ablations_markdown(ablations);
   }
   return md.str();
+}
+
+std::string ablations_markdown(const std::vector<AblationCheck>& ablations) {
+  std::string md = "| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n";
+  for (const auto& a : ablations)
+    md += "| " + a.choice + " | " + a.baseline + " | " + a.metrics[0] + " | " + a.metrics[1] + " | " + a.metrics[2] +
+          " | **" + a.verdict + "** |\n";
+  return md;
 }
 
 std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations) {

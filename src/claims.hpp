@@ -53,6 +53,8 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // provisional (...)" (without a final period).
 std::string verdict_summary(const std::vector<ClaimCheck>& checks);
 std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
+// The ablations' table of that report (also a block of REPRODUCE.md, src/report.hpp).
+std::string ablations_markdown(const std::vector<AblationCheck>& ablations);
 // The same rows as LaTeX longtables (booktabs), for paper/article.tex.
 std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
 

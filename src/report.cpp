@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "environment.hpp"
 #include "provenance.hpp"
@@ -196,6 +197,18 @@ std::vector<std::string> time_cells(std::vector<double> seconds) {
   return {duration(median_of(seconds)) + " (" + duration(*low) + "–" + duration(*high) + ")", duration(total)};
 }
 
+// The wall time of each stored seed of CONFIG that has one in its provenance.
+std::vector<double> stored_wall_times(const ReportSources& s, const std::string& config) {
+  std::vector<double> seconds;
+  for (int seed : s.inputs.seeds) {
+    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance";
+    const auto provenance = read_provenance(path);
+    const auto wall = provenance.find("wall_seconds");
+    if (wall != provenance.end()) seconds.push_back(wall_seconds(wall->second, path));
+  }
+  return seconds;
+}
+
 // cost: the wall time of the stored runs, per class of runs, from their provenance files.
 std::string cost_block(const Args& args, const ReportSources& s) {
   takes_no_arguments("cost", args);
@@ -234,8 +247,85 @@ std::string cost_block(const Args& args, const ReportSources& s) {
   std::vector<std::string> seen;
   for (const auto& [cpu, n] : cpus) seen.push_back(cpu + " (" + runs_word(n) + ")");
   md += "\n" + (seen.empty() ? std::string("No provenance names a CPU.") : (seen.size() == 1 ? "CPU: " : "CPUs: ") + joined(seen, ", ") + ".");
-  md += resumed ? " " + runs_word(resumed) + " resumed from a checkpoint: the wall time of each is that of its last part only.\n"
+  md += resumed ? " " + runs_word(resumed) + " resumed from a checkpoint: the wall time of each counts its work before and after the checkpoint, not the work lost after it.\n"
                 : std::string(" No run resumed from a checkpoint.\n");
+  return md;
+}
+
+// ablations: the package's own choices against the authors', the table of results/claims.md.
+std::string ablations_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("ablations", args);
+  if (s.ablations.empty()) throw std::invalid_argument("ablations: no --ablation given to claims");
+  return ablations_markdown(s.ablations);
+}
+
+// The final value of COLUMN in each stored seed of CONFIG (none: empty).
+std::vector<double> stored_finals(const ReportSources& s, const std::string& config, const std::string& column) {
+  std::vector<double> finals;
+  for (int seed : s.inputs.seeds) {
+    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
+    if (stored(path)) finals.push_back(final_value(read_results(path), column));
+  }
+  return finals;
+}
+
+// anchors: the authors' own numbers beside ours. Their code run on this machine (CartPole-v1,
+// n = 10, eta = 0.1, each of their seeds), and the curves of their repository's figures (the
+// final value of each algorithm's curve), against the same configurations here.
+std::string anchors_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("anchors", args);
+  const std::string dir = s.inputs.anchors_dir.empty() ? s.inputs.results_dir + "/anchors" : s.inputs.anchors_dir;
+  const auto best = [&s](const std::string& env) {
+    const auto it = s.inputs.best.find(env);
+    if (it == s.inputs.best.end()) throw std::invalid_argument("anchors: no --best setting for " + env);
+    return "micarl-" + env + "-" + it->second;
+  };
+  // Their KL averages over the actions: times |A| (2 on CartPole) it is ours, up to their 1e-12.
+  const double kCartPoleActions = 2;
+  std::string md = header({"CartPole-v1, n = 10, eta = 0.1", "seeds", "final reward: mean ± std", "per seed", "final loss",
+                           "final entropy", "final KL (ours: summed over actions)", "wall time per run: median (min–max)"});
+  std::vector<double> reward, loss, entropy, kl, seconds;
+  std::vector<std::string> per_seed;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const std::string path = dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv";
+    if (!stored(path)) continue;
+    const ResultsTable run = read_results(path, ResultsKind::any);
+    reward.push_back(final_value(run, "reward"));
+    per_seed.push_back(number(reward.back()));
+    loss.push_back(final_value(run, "loss"));
+    entropy.push_back(final_value(run, "entropy"));
+    kl.push_back(kCartPoleActions * final_value(run, "kl"));
+    double total = 0;
+    for (double x : run.values("seconds")) total += x;
+    seconds.push_back(total);
+  }
+  if (reward.empty()) throw std::invalid_argument("anchors: no authors-code/authors-cartpole-n10-eta0.1-seedK.csv under " + dir);
+  md += row({"the authors' code, run on this machine", std::to_string(reward.size()), mean_std(reward), joined(per_seed, ", "),
+             mean_std(loss), mean_std(entropy), mean_std(kl), time_cells(seconds)[0]});
+  const std::string ours = best("CartPole-v1");
+  const auto ours_reward = stored_finals(s, ours, "reward");
+  std::vector<std::string> ours_seeds;
+  for (double x : ours_reward) ours_seeds.push_back(number(x));
+  md += row({"this package, `" + ours + "`", std::to_string(ours_reward.size()), mean_std(ours_reward), joined(ours_seeds, ", "),
+             mean_std(stored_finals(s, ours, "loss")), mean_std(stored_finals(s, ours, "entropy")),
+             mean_std(stored_finals(s, ours, "kl")), time_cells(stored_wall_times(s, ours))[0]});
+  // Their repository's figures: what each curve ends at (the last 10 of its 100 points), against
+  // the curve the paper plots here (MicaRL's training reward, the baselines' evaluation reward).
+  md += "\n" + header({"the authors' repository figure, final reward", "MicaRL: figure", "MicaRL: here", "DQN: figure",
+                       "DQN: here", "A2C: figure", "A2C: here"});
+  for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1"}) {
+    const std::string path = dir + "/authors-repository-figures/" + env + ".csv";
+    if (!stored(path)) continue;
+    const ResultsTable figure = read_results(path, ResultsKind::any);
+    std::vector<std::string> cells = {env};
+    for (const auto& [algo, config, column] : {std::tuple<std::string, std::string, std::string>{"MicaRL", best(env), "reward"},
+                                               {"DQN", "dqn-" + env, "eval_reward"},
+                                               {"A2C", "a2c-" + env, "eval_reward"}}) {
+      cells.push_back(number(final_value(figure, "reward_" + algo)));
+      cells.push_back(mean_std(stored_finals(s, config, column)));
+    }
+    md += row(cells);
+  }
   return md;
 }
 
@@ -245,7 +335,9 @@ const std::map<std::string, Renderer>& renderers() {
                                                          {"verdicts", verdicts_block},
                                                          {"final-values", final_values_block},
                                                          {"sweep", sweep_block},
-                                                         {"cost", cost_block}};
+                                                         {"cost", cost_block},
+                                                         {"ablations", ablations_block},
+                                                         {"anchors", anchors_block}};
   return kinds;
 }
 

@@ -18,7 +18,10 @@
 //   sweep ENV              the grid of `make sweep` for one environment: seed 1's final reward per
 //                          eta (rows) and n, E (columns);
 //   cost                   the wall time of the stored runs per class of runs, from their
-//                          provenance files (median, range and total), and the CPUs they ran on.
+//                          provenance files (median, range and total), and the CPUs they ran on;
+//   ablations              the package's own choices against the authors' (claims --ablation);
+//   anchors                the authors' numbers (RESULTS/anchors) beside the same configurations
+//                          here: their code's seeds, their repository's figures.
 //
 // A marker that is malformed, unmatched or nested, an unknown KIND or a bad argument throws
 // std::invalid_argument naming FILE:LINE.

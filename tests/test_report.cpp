@@ -52,6 +52,17 @@ const std::string& fixture() {
     write_provenance(micarl, 5, "cpu = Test CPU C\n");  // no wall time: stored without provenance
     write_provenance(dqn, 1, "cpu = Test CPU B\nwall_seconds = 7200\nresumed_from_checkpoint = no\n");
     write_provenance(dqn, 2, "cpu = Test CPU B\nwall_seconds = 3600.0\nresumed_from_checkpoint = yes\n");
+    // The authors' numbers: two seeds of their code (CR LF, as theirs), their repository's CartPole figure.
+    fs::create_directories(kRoot + "/anchors/authors-code");
+    fs::create_directories(kRoot + "/anchors/authors-repository-figures");
+    for (const auto& [seed, values] : {std::pair<int, const char*>{1, "500,0.01,0.001,0.6,25"}, {2, "450,0.03,0.002,0.7,30"}}) {
+      std::ofstream f(kRoot + "/anchors/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv");
+      f << "iteration,steps,reward,loss,kl,entropy,seconds\r\n";
+      for (int row = 1; row <= 12; ++row) f << row << "," << row * 10000 << "," << values << "\r\n";
+    }
+    std::ofstream figure(kRoot + "/anchors/authors-repository-figures/CartPole-v1.csv");
+    figure << "row,reward_MicaRL,reward_DQN,reward_A2C\n";
+    for (int row = 1; row <= 10; ++row) figure << row << ",490,420,380\n";
     return true;
   }();
   (void)made;
@@ -120,8 +131,8 @@ TEST_CASE("cost: per class of runs, median (min–max) and total wall time from 
         "| `sweep micarl-CartPole-v1-n50-E128` | 1 | 0 | – | – |\n"
         "| **all** | 10 | 6 | 2.0 min (30 s–2.0 h) | 3.1 h |\n"
         "\n"
-        "CPUs: Test CPU A (4 runs), Test CPU B (2 runs). 1 run resumed from a checkpoint: the wall time of each is that "
-        "of its last part only.\n");
+        "CPUs: Test CPU A (4 runs), Test CPU B (2 runs). 1 run resumed from a checkpoint: the wall time of each counts "
+        "its work before and after the checkpoint, not the work lost after it.\n");
   CHECK_THROWS_WITH_AS(rendered("cost", {"x"}), "cost takes no arguments (got 'x')", std::invalid_argument);
 }
 
@@ -219,4 +230,34 @@ TEST_CASE("claims --report rewrites the blocks in place; --check-report then say
   CHECK(micarl::testing::run_shell(claims + " --check-report " + dir + "/missing.md >/dev/null 2>" + dir + "/err") == 2);
   CHECK(micarl::testing::read_text(dir + "/err").find("--check-report " + dir + "/missing.md: No such file or directory") != std::string::npos);
   fs::remove_all(dir);
+}
+
+TEST_CASE("anchors: the authors' code per seed and their repository's figure, beside the same configurations here") {
+  CHECK(rendered("anchors", {}) ==
+        "| CartPole-v1, n = 10, eta = 0.1 | seeds | final reward: mean ± std | per seed | final loss | final entropy | final KL "
+        "(ours: summed over actions) | wall time per run: median (min–max) |\n"
+        "|---|---|---|---|---|---|---|---|\n"
+        "| the authors' code, run on this machine | 2 | 475 ± 25 | 500, 450 | 0.02 ± 0.01 | 0.65 ± 0.05 | 0.003 ± 0.001 | "
+        "5.5 min (5.0 min–6.0 min) |\n"
+        "| this package, `micarl-CartPole-v1-n10-eta0.1` | 5 | 403 ± 1.4 | 401, 402, 403, 404, 405 | 0.25 ± 0 | 0.5 ± 0 | "
+        "0.125 ± 0 | 33 s (30 s–3.5 min) |\n"
+        "\n"
+        "| the authors' repository figure, final reward | MicaRL: figure | MicaRL: here | DQN: figure | DQN: here | A2C: figure "
+        "| A2C: here |\n"
+        "|---|---|---|---|---|---|---|\n"
+        "| CartPole-v1 | 490 | 403 ± 1.4 | 420 | 200 ± 0 | 380 | – |\n");
+  CHECK_THROWS_WITH_AS(rendered("anchors", {"x"}), "anchors takes no arguments (got 'x')", std::invalid_argument);
+}
+
+TEST_CASE("ablations: the table of results/claims.md's second part; an error without --ablation") {
+  ClaimInputs in = inputs();
+  in.ablations = {"micarl-CartPole-v1-n10-eta0.1:E65"};
+  const auto checks = evaluate_claims(in);
+  const auto ablations = evaluate_ablations(in);
+  const std::string table = render_block("ablations", {}, {checks, ablations, in});
+  CHECK(table.rfind("| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n| ", 0) == 0);
+  CHECK(table.find("| micarl-CartPole-v1-n10-eta0.1 |") != std::string::npos);
+  CHECK(table.find("| **not run** |\n") != std::string::npos);  // the variant is not stored
+  CHECK(claims_markdown(checks, ablations).find(table) != std::string::npos);
+  CHECK_THROWS_WITH_AS(rendered("ablations", {}), "ablations: no --ablation given to claims", std::invalid_argument);
 }
