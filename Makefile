@@ -287,6 +287,9 @@ $(FIGURES:%=figure-%): figure-%: deps
 	@for fmt in png pdf; do \
 	  gnuplot -e "$(GNUPLOT_VARS); fmt='$$fmt'" figures/$*.gp 2> >(grep -v 'Cannot find or open file' >&2) || exit 2; \
 	done
+	@# cairo stamps each PDF with the time it was drawn: a fixed date of the same length keeps the
+	@# file's offsets, and the same stored results give the same bytes (no spurious diff to commit).
+	@for pdf in figures/$**.pdf; do LC_ALL=C sed -i 's|/CreationDate (D:[0-9]\{14\}Z)|/CreationDate (D:20000101000000Z)|' $$pdf; done
 	@echo "figures/$*$(if $(filter ci,$(BAND)),$(if $(filter final,$*),,-ci),).png and .pdf"
 
 # results/final.csv and final_seeds.csv (the final values of every stored configuration), unless
