@@ -191,12 +191,16 @@ runs:
 # at make's -j level, from `micarl train --estimate-seconds` (the cost model). $(1): the target's
 # name, $(2): its runs.
 RUN_PLAN =
+# One plan file per make process (its pid): two makes at once (another RESULTS=, the tests) keep
+# their own progress.
+PLAN_FILE := $(BUILD)/run-plan.$(shell echo $$PPID)
 jobs_now = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
 define planned
 +@$(MAKE) --no-print-directory $(MICARL)
 @set -o pipefail; { $(foreach r,$(filter-out $(wildcard $(2)),$(2)),s=$$($(MICARL) train --estimate-seconds \
-  $(call train_args,$r)) && echo "$r $$s" &&) true; } | scripts/run-plan start $(BUILD)/run-plan "$(1)" $(words $(2)) $(jobs_now)
-+@$(MAKE) --no-print-directory RUN_PLAN=$(BUILD)/run-plan $(2)
+  $(call train_args,$r)) && echo "$r $$s" &&) true; } | scripts/run-plan start $(PLAN_FILE) "$(1)" $(words $(2)) $(jobs_now)
++@$(MAKE) --no-print-directory RUN_PLAN=$(PLAN_FILE) $(2)
+@rm -f $(PLAN_FILE)
 endef
 
 # The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
