@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -669,6 +670,16 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
     if (!std::regex_match(a, ablation)) throw std::invalid_argument("--ablation takes CONFIG:SUFFIX (got '" + printable(a) + "')");
 }
 
+// Two of the report's blocks for paper/article.tex too: \costtable (the wall time of the stored
+// runs) and \anchortable (the authors' numbers beside ours; empty when none is stored).
+std::string report_latex(const ReportSources& sources) {
+  const std::string anchors = sources.inputs.anchors_dir.empty() ? sources.inputs.results_dir + "/anchors" : sources.inputs.anchors_dir;
+  return "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
+         "\\newcommand{\\anchortable}{%\n" +
+         (std::filesystem::is_directory(anchors + "/authors-code") ? markdown_table_latex(render_block("anchors", {}, sources)) : "") +
+         "}\n";
+}
+
 }  // namespace
 
 int claims_command(int argc, char** argv) {
@@ -721,7 +732,7 @@ int claims_command(int argc, char** argv) {
     return current ? 0 : 1;
   }
   if (!out.empty()) write_file_atomically(out, md);  // checked to the last byte: a full disk leaves the old report
-  if (!latex.empty()) write_file_atomically(latex, claims_latex(checks, ablations));
+  if (!latex.empty()) write_file_atomically(latex, claims_latex(checks, ablations) + report_latex(sources));
   if (!report_path.empty() && !stale.empty()) write_file_atomically(report_path, rendered);  // unchanged: left alone
   std::cout << md;
   return 0;

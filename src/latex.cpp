@@ -1,5 +1,9 @@
 #include "latex.hpp"
 
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
 namespace micarl {
 
 std::string latex_text(const std::string& markdown) {
@@ -32,6 +36,62 @@ std::string latex_text(const std::string& markdown) {
   if (bold) out += "}";
   if (code) out += "}";
   return out;
+}
+
+}  // namespace micarl
+
+namespace micarl {
+
+namespace {
+
+// One table's rows (cells already LaTeX) as a longtable of equal raggedright columns.
+std::string longtable(const std::vector<std::vector<std::string>>& rows) {
+  const size_t columns = rows.front().size();
+  char width[32];
+  std::snprintf(width, sizeof width, "%.3f", 0.97 / static_cast<double>(columns));
+  std::string tex = "\\begin{longtable}{@{}";
+  for (size_t k = 0; k < columns; ++k) tex += std::string(">{\\raggedright\\arraybackslash}p{") + width + "\\linewidth}";
+  tex += "@{}}\n\\toprule ";
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t k = 0; k < rows[r].size(); ++k) tex += (k ? " & " : "") + rows[r][k];
+    tex += r == 0 ? " \\\\ \\midrule\\endhead\n" : " \\\\\n";
+  }
+  return tex + "\\bottomrule\n\\end{longtable}\n";
+}
+
+// The cells of "| a | b |" (a cell's own text never holds " | ").
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells;
+  const std::string inner = line.substr(2, line.size() >= 4 ? line.size() - 4 : 0);
+  for (size_t from = 0;;) {
+    const size_t bar = inner.find(" | ", from);
+    cells.push_back(latex_text(inner.substr(from, bar == std::string::npos ? std::string::npos : bar - from)));
+    if (bar == std::string::npos) return cells;
+    from = bar + 3;
+  }
+}
+
+}  // namespace
+
+std::string markdown_table_latex(const std::string& markdown) {
+  std::string tex;
+  std::vector<std::vector<std::string>> rows;  // the table being read
+  const auto flush = [&] {
+    if (!rows.empty()) tex += longtable(rows);
+    rows.clear();
+  };
+  std::istringstream in(markdown);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("|---", 0) == 0) continue;  // the rule under a header
+    if (line.rfind("| ", 0) == 0) {
+      rows.push_back(cells_of(line));
+      continue;
+    }
+    flush();
+    if (!line.empty()) tex += latex_text(line) + "\n";
+  }
+  flush();
+  return tex;
 }
 
 }  // namespace micarl

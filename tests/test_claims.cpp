@@ -264,3 +264,18 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   CHECK(tex.find(latex_text(ablations[0].choice)) != std::string::npos);
   fs::remove_all(root);
 }
+
+TEST_CASE("markdown_table_latex: each table of a report block a longtable, its text escaped, lines of text kept") {
+  const std::string md = "| runs of | total |\n|---|---|\n| `a_b` | 5 s |\n| **all** | 1 ± 2 |\n\nCPU: X & Y.\n\n| c |\n|---|\n| 3 |\n";
+  CHECK(markdown_table_latex(md) ==
+        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{0.485\\linewidth}>{\\raggedright\\arraybackslash}p{0.485\\linewidth}@{}}\n"
+        "\\toprule runs of & total \\\\ \\midrule\\endhead\n"
+        "\\texttt{a\\_b} & 5 s \\\\\n"
+        "\\textbf{all} & 1 ± 2 \\\\\n"
+        "\\bottomrule\n\\end{longtable}\n"
+        "CPU: X \\& Y.\n"
+        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{0.970\\linewidth}@{}}\n"
+        "\\toprule c \\\\ \\midrule\\endhead\n"
+        "3 \\\\\n"
+        "\\bottomrule\n\\end{longtable}\n");
+}
