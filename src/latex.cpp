@@ -46,11 +46,16 @@ namespace {
 
 // One table's rows (cells already LaTeX) as a longtable of equal raggedright columns.
 std::string longtable(const std::vector<std::vector<std::string>>& rows) {
+  // The first column (names) a quarter of the line, the others share the rest; each less its padding.
   const size_t columns = rows.front().size();
-  char width[32];
-  std::snprintf(width, sizeof width, "%.3f", 0.97 / static_cast<double>(columns));
+  const auto column = [](double share) {
+    char spec[96];
+    std::snprintf(spec, sizeof spec, ">{\\raggedright\\arraybackslash}p{\\dimexpr %.3f\\linewidth-2\\tabcolsep\\relax}", share);
+    return std::string(spec);
+  };
   std::string tex = "\\begin{longtable}{@{}";
-  for (size_t k = 0; k < columns; ++k) tex += std::string(">{\\raggedright\\arraybackslash}p{") + width + "\\linewidth}";
+  if (columns == 1) tex += column(1.0);
+  for (size_t k = 0; columns > 1 && k < columns; ++k) tex += column(k == 0 ? 0.25 : 0.75 / static_cast<double>(columns - 1));
   tex += "@{}}\n\\toprule ";
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t k = 0; k < rows[r].size(); ++k) tex += (k ? " & " : "") + rows[r][k];

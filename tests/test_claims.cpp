@@ -268,13 +268,14 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
 TEST_CASE("markdown_table_latex: each table of a report block a longtable, its text escaped, lines of text kept") {
   const std::string md = "| runs of | total |\n|---|---|\n| `a_b` | 5 s |\n| **all** | 1 ± 2 |\n\nCPU: X & Y.\n\n| c |\n|---|\n| 3 |\n";
   CHECK(markdown_table_latex(md) ==
-        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{0.485\\linewidth}>{\\raggedright\\arraybackslash}p{0.485\\linewidth}@{}}\n"
+        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.250\\linewidth-2\\tabcolsep\\relax}"
+        ">{\\raggedright\\arraybackslash}p{\\dimexpr 0.750\\linewidth-2\\tabcolsep\\relax}@{}}\n"
         "\\toprule runs of & total \\\\ \\midrule\\endhead\n"
         "\\texttt{a\\_b} & 5 s \\\\\n"
         "\\textbf{all} & 1 ± 2 \\\\\n"
         "\\bottomrule\n\\end{longtable}\n"
         "CPU: X \\& Y.\n"
-        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{0.970\\linewidth}@{}}\n"
+        "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 1.000\\linewidth-2\\tabcolsep\\relax}@{}}\n"
         "\\toprule c \\\\ \\midrule\\endhead\n"
         "3 \\\\\n"
         "\\bottomrule\n\\end{longtable}\n");
