@@ -60,6 +60,7 @@ help:
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
 	@echo "                   and the generated blocks of REPRODUCE.md"
 	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
+	@echo "make provenance    stored runs without a clean provenance file run again; the same bytes get the re-run's"
 	@echo "make test-pipeline runs killed and resumed, figures from a fixture tree, a malformed result (CI)"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
