@@ -332,8 +332,10 @@ check-results: deps
 # build with uncommitted changes, is run again in full and compared like check-results; when the
 # bytes are the same, the re-run's provenance goes beside it, saying so. One rule per such run, so
 # that `make -j2 provenance` runs two at once.
-UNPROVEN_RUNS = $(foreach r,$(sort $(wildcard $(RESULTS)/runs/*/seed*.csv $(RESULTS)/runs/sweep/*/seed*.csv)),\
-  $(if $(wildcard $(r:.csv=.provenance)),$(if $(shell grep -l '^source_uncommitted_changes = yes' $(r:.csv=.provenance)),$r),$r))
+# Those without a file first.
+STORED_RUNS   = $(sort $(wildcard $(RESULTS)/runs/*/seed*.csv $(RESULTS)/runs/sweep/*/seed*.csv))
+UNPROVEN_RUNS = $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)),,$r)) \
+  $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)),$(if $(shell grep -l '^source_uncommitted_changes = yes' $(r:.csv=.provenance)),$r)))
 provenance: $(UNPROVEN_RUNS:%=prove/%)
 	@echo "provenance: every stored run under $(RESULTS)/runs has the provenance of a committed source"
 prove/%: | $(MICARL)
