@@ -4,7 +4,7 @@
 # are deterministic for a given binary). -ffp-contract=off keeps a*b+c as two roundings, as
 # NumPy computes it, so the environments match Gymnasium exactly. -fno-math-errno changes no
 # value (no code here reads errno); it lets GCC vectorise std::sqrt as the exact vector square root
-# (Adam's update, src/adam.hpp). -Wno-maybe-uninitialized:
+# (Adam's update, src/optim/adam.hpp). -Wno-maybe-uninitialized:
 # GCC 12 reports ~1000 false positives inside its own AVX-512 intrinsics as Eigen inlines them.
 
 SHELL    := /bin/bash
@@ -20,7 +20,7 @@ CXXFLAGS ?= -std=c++17 -O3 -march=$(ARCH) -ffp-contract=off -fno-math-errno -DND
 CPPFLAGS += -Isrc -Ienvs -isystem /usr/include/eigen3 -MMD -MP
 LDLIBS   += -lboost_program_options
 
-# PORTABLE=1 builds (into build-portable/) with the portable kernels of src/micarl_kernels.hpp
+# PORTABLE=1 builds (into build-portable/) with the portable kernels of src/micarl/micarl_kernels.hpp
 # instead of the AVX-512 ones, as on a machine without AVX-512: `make test PORTABLE=1` tests them.
 ARCH_SUFFIX := $(if $(filter-out native,$(ARCH)),-$(ARCH))
 ifeq ($(PORTABLE),1)
@@ -29,7 +29,11 @@ CPPFLAGS += -DMICARL_PORTABLE_KERNELS
 else
 BUILD    := build$(ARCH_SUFFIX)
 endif
-LIB_SRC  := $(filter-out src/main.cpp,$(wildcard src/*.cpp)) $(wildcard envs/*.cpp)
+# The trainer's sources: src/PART/*.{cpp,hpp}, a folder per part (README.md, "What is where"),
+# at any depth; and the environments, envs/*.{cpp,hpp}.
+SRC_CPP  := $(sort $(shell find src -name '*.cpp'))
+SRC_HPP  := $(sort $(shell find src -name '*.hpp'))
+LIB_SRC  := $(filter-out src/cli/main.cpp,$(SRC_CPP)) $(wildcard envs/*.cpp)
 TEST_SRC := $(wildcard tests/test_*.cpp)
 LIB_OBJ  := $(LIB_SRC:%.cpp=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/obj/%.o)
@@ -82,7 +86,7 @@ deps:
 	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-$(BUILD)/micarl: $(BUILD)/obj/src/main.o $(LIB_OBJ)
+$(BUILD)/micarl: $(BUILD)/obj/src/cli/main.o $(LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/tests: $(TEST_OBJ) $(LIB_OBJ)
@@ -92,12 +96,12 @@ BENCH_OBJ := $(patsubst %.cpp,$(BUILD)/obj/%.o,tests/bench.cpp $(wildcard tests/
 $(BUILD)/bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 
-# The provenance of every stored result (src/provenance.cpp) names the source this binary was built
+# The provenance of every stored result (src/io/provenance.cpp) names the source this binary was built
 # from: the commit, whether src/, envs/ or this Makefile had uncommitted changes, a hash of those
 # files, the flags and what -march=native meant. $(BUILD)/source-id holds the first three and is
 # rewritten only when they change (a commit, an edit), and its object is rebuilt then: so a binary
 # never names a commit older than its source, even when a commit changed no object.
-SOURCE_FILES := $(sort $(wildcard src/*.cpp src/*.hpp envs/*.cpp envs/*.hpp)) Makefile
+SOURCE_FILES := $(sort $(SRC_CPP) $(SRC_HPP) $(wildcard envs/*.cpp envs/*.hpp)) Makefile
 SOURCE_ID = $(shell git rev-parse HEAD 2>/dev/null || echo unknown) \
   $(shell git status --porcelain -- src envs Makefile 2>/dev/null | grep -q . && echo yes || echo no) \
   $(shell cat $(SOURCE_FILES) | sha256sum | cut -c1-64)
@@ -105,8 +109,8 @@ SOURCE_ID = $(shell git rev-parse HEAD 2>/dev/null || echo unknown) \
 $(BUILD)/source-id: FORCE
 	@mkdir -p $(@D)
 	@echo '$(SOURCE_ID)' | cmp -s - $@ || echo '$(SOURCE_ID)' > $@
-$(BUILD)/obj/src/provenance.o: $(BUILD)/source-id
-$(BUILD)/obj/src/provenance.o: private CPPFLAGS += \
+$(BUILD)/obj/src/io/provenance.o: $(BUILD)/source-id
+$(BUILD)/obj/src/io/provenance.o: private CPPFLAGS += \
   -DMICARL_SOURCE_COMMIT='"$(word 1,$(file <$(BUILD)/source-id))"' \
   -DMICARL_SOURCE_DIRTY='"$(word 2,$(file <$(BUILD)/source-id))"' \
   -DMICARL_SOURCE_SHA256='"$(word 3,$(file <$(BUILD)/source-id))"' \
@@ -256,7 +260,7 @@ $(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
 # and the final value of every stored configuration: results/final.csv (mean, median, IQM and
 # the 95% bootstrap interval over seeds, a row per configuration), results/final_seeds.csv (a
 # row per run).
-# The generated blocks of REPRODUCE.md (src/report.hpp) are rewritten from the same stored runs.
+# The generated blocks of REPRODUCE.md (src/results/report.hpp) are rewritten from the same stored runs.
 CLAIMS_ARGS = --results results --best $(foreach e,$(ENVS),$e=$(BEST_$e)) --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16)
 claims: | $(BUILD)/micarl
 	$(BUILD)/micarl claims $(CLAIMS_ARGS) --out results/claims.md --report REPRODUCE.md > /dev/null

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 namespace micarl {
 

@@ -3,9 +3,9 @@
 // its one gradient step of 200 transitions per environment step; A2C with its update every 200).
 #include <Eigen/Core>
 
-#include "a2c.hpp"
+#include "baselines/a2c.hpp"
 #include "bench.hpp"
-#include "dqn.hpp"
+#include "baselines/dqn.hpp"
 
 namespace micarl::bench {
 

@@ -10,10 +10,10 @@
 #include <algorithm>
 #include <vector>
 
-#include "adam.hpp"
+#include "optim/adam.hpp"
 #include "bench.hpp"
-#include "micarl_kernels.hpp"
-#include "rng.hpp"
+#include "micarl/micarl_kernels.hpp"
+#include "common/rng.hpp"
 
 namespace micarl::bench {
 

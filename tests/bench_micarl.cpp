@@ -7,7 +7,7 @@
 #include <string>
 
 #include "bench.hpp"
-#include "micarl.hpp"
+#include "micarl/micarl.hpp"
 
 namespace micarl::bench {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <tuple>
 
-#include "a2c.hpp"
-#include "policy_stats.hpp"
+#include "baselines/a2c.hpp"
+#include "common/policy_stats.hpp"
 
 using namespace micarl;
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "dqn.hpp"
+#include "baselines/dqn.hpp"
 
 using namespace micarl;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "mlp.hpp"
+#include "baselines/mlp.hpp"
 
 using namespace micarl;
 

@@ -12,10 +12,10 @@
 #include <random>
 #include <string>
 
-#include "a2c.hpp"
-#include "checkpoint.hpp"
+#include "baselines/a2c.hpp"
+#include "io/checkpoint.hpp"
 #include "cli_helpers.hpp"
-#include "dqn.hpp"
+#include "baselines/dqn.hpp"
 
 namespace fs = std::filesystem;
 using namespace micarl::testing;

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <tuple>
 
-#include "claims.hpp"
-#include "run_log.hpp"
+#include "results/claims.hpp"
+#include "io/run_log.hpp"
 
 using namespace micarl;
 namespace fs = std::filesystem;
@@ -243,7 +243,7 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   fs::remove_all(root);
 }
 
-#include "latex.hpp"
+#include "results/latex.hpp"
 
 TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   CHECK(latex_text("50% of {a_b} & `--envs 1` is **bold**, x >= 1") ==

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "bf16.hpp"
+#include "micarl/bf16.hpp"
 
 namespace fs = std::filesystem;
 

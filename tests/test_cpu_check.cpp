@@ -7,8 +7,8 @@
 #include <string>
 
 #include "cli_helpers.hpp"
-#include "cpu_check.hpp"
-#include "provenance.hpp"
+#include "common/cpu_check.hpp"
+#include "io/provenance.hpp"
 
 using namespace micarl;
 using namespace micarl::testing;
@@ -61,7 +61,7 @@ TEST_CASE("a program built for an extension this CPU lacks stops before main, ex
   { std::ofstream(dir + "/main.cpp") << "#include <cstdio>\nint main() { std::puts(\"main ran\"); }\n"; }
   const char* cxx = std::getenv("CXX");
   const std::string compile = std::string(cxx && *cxx ? cxx : "g++") + " -std=c++17 -O2 -mavx512fp16 -Isrc -o " + dir +
-                              "/probe src/cpu_check.cpp " + dir + "/main.cpp";
+                              "/probe src/common/cpu_check.cpp " + dir + "/main.cpp";
   REQUIRE(run_shell(compile) == 0);
   CHECK(run_shell(dir + "/probe >" + dir + "/out 2>" + dir + "/err") == kUnsupportedCpu);
   CHECK(read_text(dir + "/out").empty());

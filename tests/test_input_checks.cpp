@@ -8,9 +8,9 @@
 #include <string>
 
 #include "cli_helpers.hpp"
-#include "input_checks.hpp"
-#include "micarl.hpp"
-#include "micarl_limits.hpp"
+#include "common/input_checks.hpp"
+#include "micarl/micarl.hpp"
+#include "micarl/micarl_limits.hpp"
 
 namespace fs = std::filesystem;
 using namespace micarl::testing;

@@ -1,4 +1,4 @@
-// MicaRL's matrix kernels (src/micarl_kernels*.{hpp,cpp}) against double-precision references,
+// MicaRL's matrix kernels (src/micarl/micarl_kernels*.{hpp,cpp}) against double-precision references,
 // on random shapes that include lengths and widths that are not multiples of the tiles (16-row
 // packets, 64-row blocks, 1024-row chunks, 4 states, 6 columns), and the fused Adam step against
 // the gradient followed by Adam::update, bit for bit.
@@ -7,11 +7,11 @@
 #include <cmath>
 #include <vector>
 
-#include "adam.hpp"
-#include "cascade_q_network.hpp"
-#include "delta_model.hpp"
-#include "micarl_kernels.hpp"
-#include "rng.hpp"
+#include "optim/adam.hpp"
+#include "micarl/cascade_q_network.hpp"
+#include "micarl/delta_model.hpp"
+#include "micarl/micarl_kernels.hpp"
+#include "common/rng.hpp"
 
 using namespace micarl;
 

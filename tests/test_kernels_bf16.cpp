@@ -6,12 +6,12 @@
 #include <limits>
 #include <vector>
 
-#include "adam.hpp"
-#include "bf16.hpp"
-#include "delta_model.hpp"
-#include "micarl.hpp"
-#include "micarl_kernels.hpp"
-#include "rng.hpp"
+#include "optim/adam.hpp"
+#include "micarl/bf16.hpp"
+#include "micarl/delta_model.hpp"
+#include "micarl/micarl.hpp"
+#include "micarl/micarl_kernels.hpp"
+#include "common/rng.hpp"
 
 using namespace micarl;
 

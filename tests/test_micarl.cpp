@@ -5,12 +5,12 @@
 #include <cmath>
 #include <vector>
 
-#include "cascade_q_network.hpp"
-#include "delta_model.hpp"
-#include "micarl.hpp"
-#include "micarl_kernels.hpp"
-#include "policy_stats.hpp"
-#include "run_log.hpp"
+#include "micarl/cascade_q_network.hpp"
+#include "micarl/delta_model.hpp"
+#include "micarl/micarl.hpp"
+#include "micarl/micarl_kernels.hpp"
+#include "common/policy_stats.hpp"
+#include "io/run_log.hpp"
 
 using namespace micarl;
 

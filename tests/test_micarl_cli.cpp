@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "cli_helpers.hpp"
-#include "run_log.hpp"
+#include "io/run_log.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "adam.hpp"
-#include "rmsprop.hpp"
+#include "optim/adam.hpp"
+#include "optim/rmsprop.hpp"
 
 using namespace micarl;
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "policy_stats.hpp"
+#include "common/policy_stats.hpp"
 
 using namespace micarl;
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "replay.hpp"
+#include "cli/replay.hpp"
 
 using namespace micarl;
 

@@ -1,4 +1,4 @@
-// The generated blocks of the report (src/report.hpp), on a hand-made results tree whose numbers
+// The generated blocks of the report (src/results/report.hpp), on a hand-made results tree whose numbers
 // are known: each kind's rendering, the text around the blocks kept, the marker errors, and
 // `claims --report` / `--check-report` end to end.
 #include <doctest/doctest.h>
@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "cli_helpers.hpp"
-#include "report.hpp"
-#include "run_log.hpp"
+#include "results/report.hpp"
+#include "io/run_log.hpp"
 
 using namespace micarl;
 namespace fs = std::filesystem;

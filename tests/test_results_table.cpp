@@ -5,8 +5,8 @@
 #include <fstream>
 #include <tuple>
 
-#include "results_table.hpp"
-#include "run_log.hpp"
+#include "results/results_table.hpp"
+#include "io/run_log.hpp"
 
 using namespace micarl;
 

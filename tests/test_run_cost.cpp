@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli_helpers.hpp"
-#include "micarl_limits.hpp"
+#include "micarl/micarl_limits.hpp"
 
 using namespace micarl::testing;
 

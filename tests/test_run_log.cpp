@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include "cli_helpers.hpp"
-#include "provenance.hpp"
-#include "run_log.hpp"
+#include "io/provenance.hpp"
+#include "io/run_log.hpp"
 
 using namespace micarl;
 
@@ -85,7 +85,7 @@ TEST_CASE("a diverging row stops the run and leaves a stored result untouched") 
   std::remove(path.c_str());
 }
 
-#include "episode_returns.hpp"
+#include "common/episode_returns.hpp"
 
 TEST_CASE("the reward column is the mean of the last 20 completed episodes over all copies") {
   EpisodeReturns returns(2, 20);

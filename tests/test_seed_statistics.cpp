@@ -1,4 +1,4 @@
-// The statistics over seeds (src/seed_statistics.*) against hand-computed cases and an exact
+// The statistics over seeds (src/results/seed_statistics.*) against hand-computed cases and an exact
 // enumeration of the bootstrap distribution.
 #include <doctest/doctest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "seed_statistics.hpp"
+#include "results/seed_statistics.hpp"
 
 using namespace micarl;
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "cli_helpers.hpp"
-#include "run_log.hpp"
+#include "io/run_log.hpp"
 
 namespace fs = std::filesystem;
 using namespace micarl::testing;

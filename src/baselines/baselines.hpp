@@ -1,0 +1,160 @@
+// What the two rlberry baselines (DQN, A2C) share: hidden-layer lists, the optimizer choice,
+// their common options, and the training loop that evaluates and writes one row per window.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "optim/adam.hpp"
+#include "common/algorithms.hpp"
+#include "io/checkpoint.hpp"
+#include "common/evaluation.hpp"
+#include "optim/rmsprop.hpp"
+#include "io/run_log.hpp"
+
+namespace micarl {
+
+// "64,64" -> {64, 64}; "" -> {} (no hidden layer). ConfigError naming --option on anything else
+// (non-numbers, zero or negative sizes).
+std::vector<int> parse_layer_sizes(const std::string& text, const std::string& option);
+
+// RMSprop (the authors' choice) or Adam, both with PyTorch's formulas, on one flat vector.
+struct OptimizerSettings {
+  std::string kind = "rmsprop";  // rmsprop | adam
+  double lr = 7e-4;
+  double alpha = 0.99;   // RMSprop smoothing
+  double eps = 1e-8;     // both
+  double beta1 = 0.9, beta2 = 0.999;  // Adam
+};
+
+class Optimizer {
+ public:
+  Optimizer() = default;
+  Optimizer(Eigen::Index size, const OptimizerSettings& s)
+      : adam_(s.kind == "adam"),
+        rmsprop_(adam_ ? 0 : size, RMSpropSettings{s.lr, s.alpha, s.eps}),
+        adam_state_(adam_ ? size : 0, AdamSettings{s.lr, s.beta1, s.beta2, s.eps}) {}
+  // The state that persists across steps (checkpoints): one of the two is in use.
+  RMSprop& rmsprop() { return rmsprop_; }
+  Adam& adam() { return adam_state_; }
+
+  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grad) {
+    if (adam_)
+      adam_state_.step(params, grad);
+    else
+      rmsprop_.step(params, grad);
+  }
+
+ private:
+  bool adam_ = false;
+  RMSprop rmsprop_;
+  Adam adam_state_;
+};
+
+// The updates of one results row's window: their sums, for the window means (columns loss,
+// entropy, kl), and the last one's values (loss_last, entropy_last, kl_last), the quantity rlberry
+// logged (DQN: every gradient step's loss; A2C: the last update before each evaluation) and the
+// paper plotted. A window without an update writes loss 0 and entropy and kl nan, in both.
+class UpdateWindow {
+ public:
+  // One update: its loss, and the new policy's mean normalised entropy and KL (nan for DQN).
+  void add(double loss, double entropy = kNotApplicable, double kl = kNotApplicable) {
+    loss_sum_ += loss;
+    entropy_sum_ += entropy;
+    kl_sum_ += kl;
+    loss_last_ = loss;
+    entropy_last_ = entropy;
+    kl_last_ = kl;
+    ++updates_;
+  }
+  // The row's loss, entropy and kl columns and their _last versions; the window is then empty.
+  RunRow take();
+
+  // Checkpoints (src/baselines/baselines_checkpoint.cpp).
+  void save(CheckpointWriter& out) const;
+  void load(CheckpointReader& in);
+
+ private:
+  double loss_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0;
+  double loss_last_ = 0, entropy_last_ = 0, kl_last_ = 0;
+  long updates_ = 0;
+};
+
+// How a baseline run is cut into rows and evaluated.
+struct BaselineSchedule {
+  long steps = 1'000'000;      // environment steps in all
+  long row_steps = 10'000;     // one results row per this many steps
+  long eval_interval = 1'000;  // one evaluation (--eval-episodes fresh episodes) per this many steps
+};
+
+// --steps, --row-steps, --eval-interval and the optimizer's options, with the authors' defaults.
+void add_schedule_options(po::options_description& o);
+void add_optimizer_options(po::options_description& o);
+BaselineSchedule read_schedule(const po::variables_map& vm);
+OptimizerSettings read_optimizer(const po::variables_map& vm);
+
+// A baseline's Algorithm::estimated_seconds: `seconds_per_step` (measured, one core of the machine
+// of REPRODUCE.md) times --steps.
+inline auto baseline_seconds(double seconds_per_step) {
+  return [=](const po::variables_map& vm, const RunSpec&) { return seconds_per_step * read_schedule(vm).steps; };
+}
+
+// The loop both baselines run: step the agent, evaluate every eval_interval steps, write a row
+// every row_steps steps. `Agent` provides
+//   void step();                                     one environment step and its updates
+//   void act_for_evaluation(observations, actions);  the evaluation policy on a batch
+//   Rng& evaluation_rng();                           resets of the evaluation episodes
+//   RunRow take_window();                            its UpdateWindow's row, then an empty window
+//   double training_reward() const;  long hidden_units() const;  long total_steps() const;
+//   void save(CheckpointWriter&);  void load(CheckpointReader&);   the state between rows
+// After each row the run's checkpoint is replaced; a run of the same command resumes from it.
+template <class Agent>
+void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec& spec) {
+  const std::string label = spec.algo + " " + spec.env_id + " seed " + std::to_string(spec.seed);
+  RunLog log(spec.out, label, schedule.steps / schedule.row_steps, spec.quiet, nullptr, RunSchema::baseline);
+  const RunCheckpoint checkpoint(spec.out, spec.settings, spec.restart_stale_checkpoint);
+  if (auto saved = checkpoint.load()) {
+    log.resume(*saved);
+    agent.load(*saved);
+    saved->expect_end();
+  }
+  double eval_sum = 0;  // both are zero at a row boundary, where checkpoints are taken
+  int evaluations = 0;
+  for (long t = agent.total_steps() + 1; t <= schedule.steps; ++t) {
+    agent.step();
+    if (spec.eval_episodes > 0 && t % schedule.eval_interval == 0) {
+      eval_sum += evaluate_policy(spec.env_id, spec.eval_episodes, agent.evaluation_rng(),
+                                  [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions) {
+                                    agent.act_for_evaluation(obs, actions);
+                                  });
+      ++evaluations;
+    }
+    if (t % schedule.row_steps == 0) {
+      RunRow row = agent.take_window();
+      row.iteration = t / schedule.row_steps;
+      row.steps = t;
+      row.reward = agent.training_reward();
+      row.eval_reward = evaluations ? eval_sum / evaluations : kNotApplicable;
+      row.hidden = agent.hidden_units();
+      log.add(row);
+      eval_sum = 0;
+      evaluations = 0;
+      if (checkpoint.enabled()) {
+        CheckpointWriter state;
+        log.save(state);
+        agent.save(state);
+        checkpoint.save(state);
+      }
+    }
+  }
+  log.finish();
+  checkpoint.remove();
+}
+
+// The optimizer's persistent state in a checkpoint (src/baselines/baselines_checkpoint.cpp).
+void save_optimizer(CheckpointWriter& out, Optimizer& optimizer);
+void load_optimizer(CheckpointReader& in, Optimizer& optimizer);
+
+}  // namespace micarl

@@ -1,0 +1,227 @@
+// build/micarl: the package's one command-line program.
+//   micarl train --algo micarl|dqn|a2c --env ID [options] [--config FILE.ini]
+//   micarl replay --reference FILE.csv [--env ID]
+//   micarl summarize --out MEAN.csv RUN.csv...
+//   micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]
+//   micarl build-info
+// Exit status: 0 success, 1 replay not exact, 2 bad input, 3 diverged run, 4 a CPU without the
+// binary's instruction set (src/common/cpu_check.cpp, checked before main).
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "common/algorithms.hpp"
+#include "io/checkpoint.hpp"
+#include "results/claims.hpp"
+#include "common/input_checks.hpp"
+#include "io/provenance.hpp"
+#include "environment.hpp"
+#include "cli/replay.hpp"
+#include "io/run_log.hpp"
+#include "results/summarize_command.hpp"
+
+namespace micarl {
+namespace {
+
+constexpr int kBadInput = 2;
+constexpr int kDiverged = 3;
+
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed, bool& estimate) {
+  po::options_description common("Every algorithm");
+  std::string algos, envs;
+  for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
+  for (const auto& e : environment_ids()) envs += (envs.empty() ? "" : ", ") + e;
+  common.add_options()
+      ("help,h", "list every option with its default")
+      ("config", po::value(&config), "INI file with the same keys (the command line overrides it)")
+      ("algo", po::value(&spec.algo)->required(), algos.c_str())
+      ("env", po::value(&spec.env_id)->required(), envs.c_str())
+      ("seed", po::value(&seed)->default_value("1"), "random seed of the run (an integer >= 0)")
+      ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
+       "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
+      ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
+      ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
+      ("restart-stale-checkpoint", po::bool_switch(&spec.restart_stale_checkpoint),
+       "a checkpoint written by another build of micarl is discarded with a message and the run starts over "
+       "(without it: exit 2); make's runs use it, so that a new version of the code redoes the runs it "
+       "interrupted instead of stopping")
+      ("estimate-seconds", po::bool_switch(&estimate),
+       "print the run's estimated wall time in seconds (one core of the machine REPRODUCE.md measured) and exit "
+       "without training: `make slurm` sets its time limit from it")
+      ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
+       "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
+       "killing make never leaves a trainer writing");
+  return common;
+}
+
+const Algorithm& find_algorithm(const std::string& name) {
+  for (const auto& a : algorithms())
+    if (a.name == name) return a;
+  std::string known;
+  for (const auto& a : algorithms()) known += " " + a.name;
+  throw ConfigError("unknown algorithm '" + name + "' (known:" + known + ")");
+}
+
+// The text of an INI file; ConfigError naming the file when it is a directory, unreadable, or
+// not text (a NUL or control byte: binary garbage would otherwise parse as nothing and end in
+// "missing --algo").
+std::string config_text(const std::string& path) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw ConfigError("config file " + path + " is a directory");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
+  const std::string s = text.str();
+  long line = 1;
+  for (unsigned char c : s) {
+    if (c == '\n') ++line;
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw ConfigError("config file " + path + " is not a text INI file (byte " + printable(std::string(1, c)) +
+                        " on line " + std::to_string(line) + ")");
+  }
+  return s;
+}
+
+// Options of the INI file `path` into vm (values already in vm stay).
+void store_config(const std::string& path, const po::options_description& options, po::variables_map& vm,
+                  bool allow_unregistered) {
+  std::istringstream in(config_text(path));
+  try {
+    po::store(po::parse_config_file(in, options, allow_unregistered), vm);
+  } catch (const po::error& e) {
+    throw ConfigError(path + ": " + printable(e.what()));
+  }
+}
+
+// The algorithm is named on the command line or in the config file: find it first, so that
+// only its own options are accepted afterwards.
+std::string algorithm_name(int argc, char** argv) {
+  po::options_description first;
+  std::string algo, config;
+  first.add_options()("algo", po::value(&algo))("config", po::value(&config));
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(first).allow_unregistered().run(), vm);
+  po::notify(vm);
+  if (algo.empty() && !config.empty()) {
+    store_config(config, first, vm, /*allow_unregistered=*/true);
+    po::notify(vm);
+  }
+  return algo;
+}
+
+// --stop-with-parent: the kernel sends SIGTERM when the parent ends (it may have ended already).
+void stop_with_parent() {
+  if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) throw ConfigError("--stop-with-parent: prctl failed");
+  if (::getppid() == 1) std::raise(SIGTERM);
+}
+
+int train(int argc, char** argv) {
+  RunSpec spec;
+  std::string config, seed;
+  bool estimate = false;
+  po::options_description common = common_options(spec, config, seed, estimate);
+
+  const std::string name = algorithm_name(argc, argv);
+  bool help = false;
+  for (int i = 1; i < argc; ++i) help |= std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h";
+  if (help || name.empty()) {
+    po::options_description all("micarl train: one training run");
+    all.add(common);
+    for (const auto& a : algorithms()) {
+      po::options_description own("--algo " + a.name + ": " + a.summary);
+      a.add_options(own);
+      all.add(own);
+    }
+    std::cout << all << "\n";
+    if (help) return 0;
+    throw ConfigError("missing --algo");
+  }
+  const Algorithm& algorithm = find_algorithm(name);
+  po::options_description own(algorithm.name);
+  algorithm.add_options(own);
+  po::options_description accepted;
+  accepted.add(common).add(own);
+
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(accepted).run(), vm);
+  if (vm.count("config"))  // values already set on the command line stay
+    store_config(vm["config"].as<std::string>(), accepted, vm, /*allow_unregistered=*/false);
+  po::notify(vm);
+  if (spec.stop_with_parent) stop_with_parent();
+  spec.seed = parse_seed(seed);
+  check_real_options(vm);
+  if (!spec.out.empty() && !estimate) check_output_path("--out", spec.out, {config});
+  spec.settings = run_settings(vm, spec);
+  make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
+  if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
+  if (estimate) {
+    std::printf("%.0f\n", std::ceil(algorithm.estimated_seconds(vm, spec)));
+    return 0;
+  }
+  try {
+    algorithm.run(vm, spec);
+  } catch (const Divergence&) {
+    if (!spec.out.empty()) discard_checkpoint(spec.out);
+    throw;
+  }
+  return 0;
+}
+
+int usage() {
+  std::cerr << "usage: micarl train --algo micarl|dqn|a2c --env ID [options]   (micarl train --help)\n"
+               "       micarl replay --reference FILE.csv [--env ID]\n"
+               "       micarl summarize --out MEAN.csv RUN.csv...\n"
+               "       micarl claims --best ENV=nN-etaX... [--results DIR] [--out FILE.md]\n"
+               "       micarl build-info   (the source and instruction set this binary was built from and for)\n";
+  return kBadInput;
+}
+
+}  // namespace
+}  // namespace micarl
+
+int main(int argc, char** argv) {
+  using namespace micarl;
+  if (argc < 2) return usage();
+  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
+  // instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
+  const std::string command = argv[1];
+  record_command_line(argc, argv);
+  try {
+    if (command == "train") return train(argc - 1, argv + 1);
+    if (command == "replay") return replay_command(argc - 1, argv + 1);
+    if (command == "summarize") return summarize_command(argc - 1, argv + 1);
+    if (command == "claims") return claims_command(argc - 1, argv + 1);
+    if (command == "build-info") {  // what this binary was built from and for (as in every RESULT.provenance)
+      std::cout << build_info_text();
+      return 0;
+    }
+    if (command == "--help" || command == "-h" || command == "help") {
+      usage();
+      return 0;
+    }
+    std::cerr << "micarl: unknown command '" << command << "'\n";
+    return usage();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "micarl: out of memory: the run needs more memory than the system could give\n";
+    return kBadInput;
+  } catch (const Divergence& e) {
+    std::cerr << "micarl: " << printable(e.what()) << "; nothing was stored\n";
+    return kDiverged;
+  } catch (const std::exception& e) {  // bad options, values or files: one line naming the problem
+    std::cerr << "micarl: " << printable(e.what()) << "\n";
+    return kBadInput;
+  }
+}

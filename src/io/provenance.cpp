@@ -1,0 +1,157 @@
+#include "io/provenance.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <stdexcept>
+#include <sstream>
+
+#include "common/cpu_check.hpp"
+
+// Set by the Makefile for this file only (src/io/provenance.o is rebuilt whenever another object
+// is): the source's commit and state, a hash of the source files, the compiler's flags.
+#ifndef MICARL_SOURCE_COMMIT
+#define MICARL_SOURCE_COMMIT "unknown"
+#endif
+#ifndef MICARL_SOURCE_DIRTY
+#define MICARL_SOURCE_DIRTY "unknown"
+#endif
+#ifndef MICARL_SOURCE_SHA256
+#define MICARL_SOURCE_SHA256 "unknown"
+#endif
+#ifndef MICARL_CXXFLAGS
+#define MICARL_CXXFLAGS "unknown"
+#endif
+#ifndef MICARL_MARCH
+#define MICARL_MARCH "unknown"
+#endif
+
+namespace micarl {
+namespace {
+
+std::string& command_line() {
+  static std::string text;
+  return text;
+}
+
+// A word of the command line as a POSIX shell reads it back.
+std::string shell_quoted(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                              "_-+=./:,@%") == std::string::npos)
+    return word;
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// A value on one line: a newline or carriage return in it becomes a space.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+void record_command_line(int argc, char** argv) {
+  std::string text;
+  for (int i = 0; i < argc; ++i) text += (i ? " " : "") + shell_quoted(argv[i]);
+  command_line() = text;
+}
+
+std::string build_isa() {
+  std::string isa =
+#if defined(__x86_64__)
+      "x86-64";
+#elif defined(__aarch64__)
+      "aarch64";
+#else
+      "other";
+#endif
+  // Every extension the compiler may use (src/common/cpu_check.cpp, which refuses a CPU without one).
+  std::size_t count = 0;
+  const CpuFeature* used = cpu_features_used(count);
+  for (std::size_t i = 0; i < count; ++i) isa += std::string("+") + used[i].name;
+#ifdef MICARL_PORTABLE_KERNELS
+  isa += "+portable-kernels";
+#endif
+  return isa;
+}
+
+std::string build_info_text() {
+  std::ostringstream out;
+  out << "source_commit = " << MICARL_SOURCE_COMMIT << "\n"
+      << "source_uncommitted_changes = " << MICARL_SOURCE_DIRTY << "\n"
+      << "source_sha256 = " << MICARL_SOURCE_SHA256 << "\n"
+#ifdef __clang__
+      << "compiler = clang " << one_line(__VERSION__) << "\n"
+#else
+      << "compiler = g++ " << one_line(__VERSION__) << "\n"
+#endif
+      << "cxxflags = " << MICARL_CXXFLAGS << "\n"
+      << "march = " << MICARL_MARCH << "\n"
+      << "isa = " << build_isa() << "\n";
+  return out.str();
+}
+
+std::string provenance_text(double wall_seconds, bool resumed) {
+  std::ostringstream out;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.1f", wall_seconds);
+  out << "# Where this result comes from (written by build/micarl when the run completed).\n"
+      << build_info_text()
+      << "cpu = " << one_line(cpu_model()) << "\n"
+      << "finished = " << utc_now() << "\n"
+      << "wall_seconds = " << seconds << "\n"
+      << "resumed_from_checkpoint = " << (resumed ? "yes" : "no") << "\n"
+      << "command = " << one_line(command_line()) << "\n";
+  return out.str();
+}
+
+std::string provenance_path(const std::string& results_path) {
+  const std::string ext = ".csv";
+  if (results_path.size() > ext.size() && results_path.compare(results_path.size() - ext.size(), ext.size(), ext) == 0)
+    return results_path.substr(0, results_path.size() - ext.size()) + ".provenance";
+  return results_path + ".provenance";
+}
+
+std::map<std::string, std::string> read_provenance(const std::string& path) {
+  std::map<std::string, std::string> values;
+  std::ifstream in(path);
+  const auto trimmed = [](const std::string& s) {
+    const auto first = s.find_first_not_of(" \t\r"), last = s.find_last_not_of(" \t\r");
+    return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+  };
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const std::string text = trimmed(line);
+    if (text.empty() || text[0] == '#') continue;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument(path + ":" + std::to_string(number) + ": not a key = value line");
+    values[trimmed(text.substr(0, eq))] = trimmed(text.substr(eq + 1));
+  }
+  return values;
+}
+
+}  // namespace micarl

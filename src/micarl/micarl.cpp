@@ -1,0 +1,481 @@
+#include "micarl/micarl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "io/checkpoint.hpp"
+#include "common/evaluation.hpp"
+#include "micarl/micarl_limits.hpp"
+#include "common/policy_stats.hpp"
+#include "io/run_log.hpp"
+
+namespace micarl {
+
+// ---------------------------------------------------------------------------------------------
+// Transitions and the targets of Eq. 4
+
+void Transitions::clear() {
+  state.clear(), action.clear(), next_state.clear(), next_action.clear(), reward.clear(), terminated.clear();
+}
+
+void Transitions::add(int s, int a, float r, int s_next, int a_next, bool term) {
+  state.push_back(s), action.push_back(a), reward.push_back(r);
+  next_state.push_back(s_next), next_action.push_back(a_next), terminated.push_back(term ? 1 : 0);
+}
+
+void compute_targets(const Transitions& t, const Eigen::Ref<const Eigen::MatrixXf>& q_old,
+                     const Eigen::Ref<const Eigen::MatrixXf>& delta, float gamma, float* targets) {
+  for (int k = 0; k < t.size(); ++k) {
+    // Eq. 4: T = r + gamma (1 - terminated) (Q_{i-1} + delta^{e-1})(s', a') - Q_{i-1}(s, a).
+    // A truncated episode is not terminated: its last transition still bootstraps.
+    const int sn = t.next_state[k], an = t.next_action[k];
+    const float bootstrap = t.terminated[k] ? 0.0f : gamma * (q_old(an, sn) + delta(an, sn));
+    targets[k] = t.reward[k] + bootstrap - q_old(t.action[k], t.state[k]);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The agent
+
+MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::uint64_t seed)
+    : settings_(settings),
+      env_id_(env_id),
+      rng_(seed),
+      action_rng_(rng_.split()),
+      init_rng_(rng_.split()),
+      shuffle_rng_(rng_.split()),
+      envs_(env_id, settings.envs, rng_),
+      network_(envs_.observation_size(), envs_.action_count(), settings.block_size, settings.activation),
+      returns_(settings.envs),
+      current_(settings.envs),
+      pending_(settings.envs),
+      ended_(settings.envs, 0) {
+  AdamSettings adam;
+  adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
+  adam_ = Adam(0, adam);
+}
+
+Rng MicaRL::split_rng() { return rng_.split(); }
+
+int MicaRL::sample(const float* sum_head, Rng& rng) const {
+  const int actions = network_.action_count();
+  const float eta = static_cast<float>(settings_.eta);
+  float top = eta * sum_head[0];
+  for (int a = 1; a < actions; ++a) top = std::max(top, eta * sum_head[a]);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 64, 1> w(actions);
+  for (int a = 0; a < actions; ++a) w[a] = std::exp(static_cast<double>(eta * sum_head[a] - top));
+  return rng.categorical(w, actions);  // pi_i(a|s) ∝ exp(eta * sum_{k<i} Q_k(s, a))  (Eq. 1)
+}
+
+void MicaRL::ensure_capacity(int columns) {
+  if (columns <= store_cols_) return;
+  const Eigen::Index grown = std::max<Eigen::Index>(columns, store_cols_ + store_cols_ / 2);
+  if (std::size_t(store_rows_ * grown) > store_.size()) {
+    HugePageBuffer<float> bigger(store_rows_ * grown);
+    std::copy(store_.data(), store_.data() + store_rows_ * state_count_, bigger.data());
+    store_.swap(bigger);
+  }
+  store_cols_ = grown;
+  sum_old_.conservativeResize(Eigen::NoChange, grown);
+}
+
+void MicaRL::complete_columns(int first, int count) {
+  auto columns = features().middleCols(first, count);
+  network_.complete_features(columns);                               // phi_{i-1}(s)
+  columns.bottomRows(store_rows_ - network_.feature_size()).setZero();  // the padding rows
+  auto logits = sum_old_.middleCols(first, count);
+  network_.sum_values(columns, logits);                              // sum_{k<i} Q_k(s, .)
+  if (!logits.allFinite()) throw Divergence("the sum head is not finite at a visited state");
+}
+
+void MicaRL::collect_transitions() {
+  const int copies = envs_.size(), samples = settings_.samples;
+  transitions_.clear();
+  // phi_{i-1} of every state of the iteration, one column each: the copies' current states
+  // first (episodes continue across iterations), then every s' as it is reached and every reset
+  // state. s' of one step is s of the next, so each state is computed once.
+  constexpr int kPad = 16;
+  store_rows_ = (network_.feature_size() + kPad - 1) / kPad * kPad;
+  store_cols_ = samples + copies + std::max(64, samples / 8);
+  if (std::size_t(store_rows_ * store_cols_) > store_.size()) {
+    // Room for the last iteration's features from the start (pages are only touched as used).
+    const Eigen::Index final_rows =
+        (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kPad - 1) / kPad * kPad;
+    // (A fresh buffer swapped in: a bad_alloc leaves the old one intact.)
+    HugePageBuffer<float>(std::max(store_rows_, final_rows) * store_cols_).swap(store_);
+  }
+  sum_old_.resize(network_.action_count(), store_cols_);
+  state_count_ = 0;
+  for (int k = 0; k < copies; ++k) {
+    if (ended_[k]) envs_.reset(k);  // an episode ended at the last step of the previous iteration
+    envs_.observe(k, features().col(k).data());
+    current_[k] = k;
+  }
+  complete_columns(0, copies);
+  state_count_ = copies;
+  for (int k = 0; k < copies; ++k)
+    if (!has_pending_ || ended_[k]) {  // a new episode: its first action is drawn at the reset state
+      pending_[k] = sample(sum_old_.col(k).data(), action_rng_);  // (pi_1 is uniform: both heads are zero)
+      ended_[k] = false;
+    }
+  has_pending_ = true;
+  // Otherwise the first action of each copy is the a' drawn at the end of the last iteration.
+
+  // Rounds: every copy makes one step, except that a copy whose episode has just ended starts a
+  // new one instead (reset, and its first action drawn at the reset state). Each round is one
+  // batch of exactly `copies` new states through the cascade.
+  std::vector<Step> results(copies);
+  std::vector<char> stepped(copies);
+  for (int t = 0; t < samples;) {
+    const int first = state_count_;
+    ensure_capacity(first + copies);
+    int count = 0, steps = 0;
+    for (int k = 0; k < copies; ++k) {
+      stepped[k] = false;
+      if (ended_[k]) {
+        envs_.reset(k);
+      } else if (t + steps < samples) {  // exactly NB_SAMP transitions: the last round may be partial
+        results[k] = envs_.copy(k).step(pending_[k]);
+        stepped[k] = true;
+        ++steps;
+      } else {
+        continue;
+      }
+      envs_.observe(k, features().col(first + count).data());  // s' (also when the episode ended)
+      ++count;
+    }
+    complete_columns(first, count);  // one batched pass through the cascade
+    state_count_ += count;
+    for (int k = 0, column = first; k < copies; ++k) {
+      if (!stepped[k] && !ended_[k]) continue;
+      const int a_next = sample(sum_old_.col(column).data(), action_rng_);  // a' ~ pi_i(.|s')
+      if (stepped[k]) {
+        const Step& r = results[k];
+        transitions_.add(current_[k], pending_[k], static_cast<float>(r.reward), column, a_next, r.terminated);
+        returns_.add(k, r.reward, r.done());
+        ended_[k] = r.done();
+      } else {
+        ended_[k] = false;  // the reset state: a_next is the new episode's first action
+      }
+      current_[k] = column;  // within an episode a' is the action executed next
+      pending_[k] = a_next;
+      ++column;
+    }
+    t += steps;
+  }
+  steps_ += samples;
+
+  // Q_{i-1} at every state, once for the whole iteration, and at each (s, a) and (s', a').
+  q_old_.resize(network_.action_count(), state_count_);
+  network_.q_values(state_features(), q_old_);
+  const int n = transitions_.size();
+  q_sa_.resize(n);
+  q_next_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    q_sa_[k] = q_old_(transitions_.action[k], transitions_.state[k]);
+    q_next_[k] = q_old_(transitions_.next_action[k], transitions_.next_state[k]);
+  }
+}
+
+void MicaRL::add_block() {
+  // The trainable part reads the store's rows (the padding rows are zero and their weights stay
+  // zero: their gradient is zero).
+  const int d = network_.feature_size(), n = settings_.block_size;
+  model_ = DeltaModel<float>(static_cast<int>(store_rows_), n, network_.action_count(), settings_.activation);
+  theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
+  grad_.setZero(theta_.size());
+
+  // PyTorch's default for nn.Linear(d, n): weights and bias uniform in ±1/sqrt(fan_in).
+  auto w = model_.block_weights_t(theta_.data());  // one column per unit
+  auto b = model_.block_bias(theta_.data());
+  const double bound = 1 / std::sqrt(static_cast<double>(d));
+  for (int j = 0; j < n; ++j)
+    for (int f = 0; f < d; ++f) w(f, j) = static_cast<float>(init_rng_.uniform(-bound, bound));
+  for (int j = 0; j < n; ++j) b[j] = static_cast<float>(init_rng_.uniform(-bound, bound));
+
+  // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
+  // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1. "This
+  // iteration's states": every stored one, or (--scale-states s) the transitions' states s.
+  const Eigen::MatrixXf u = settings_.scale_over_s
+                                ? Eigen::MatrixXf(state_features()(Eigen::all, transitions_.state).transpose() * w)
+                                : Eigen::MatrixXf(state_features().transpose() * w);  // (states x n)
+  for (int j = 0; j < n; ++j) {
+    const float top = u.col(j).cwiseAbs().maxCoeff();
+    const float scale = top > 0 ? 1.0f / (2.0f * top) : 1.0f;
+    w.col(j) *= scale;
+    const double mean = u.col(j).cast<double>().mean() * scale;
+    b[j] = static_cast<float>(-mean);
+  }
+}
+
+void MicaRL::round_store() {
+  store_bf16_rows_ = model_.rows_bf16();
+  const std::size_t size = static_cast<std::size_t>(store_bf16_rows_) * state_count_;
+  if (size > store_bf16_.size()) HugePageBuffer<bf16>(size).swap(store_bf16_);
+  for (int c = 0; c < state_count_; ++c) {
+    bf16* column = store_bf16_.data() + c * store_bf16_rows_;
+    to_bf16(store_.data() + c * store_rows_, column, store_rows_);
+    std::fill(column + store_rows_, column + store_bf16_rows_, bf16(0));
+  }
+  model_.round_weights(theta_.data());
+}
+
+void MicaRL::delta_values(Eigen::Ref<Eigen::MatrixXf> out) {
+  // States per product: with the AVX-512 kernels (float or bf16), 64 (a chunk of rows of 64
+  // columns stays in the second-level cache while every weight column reads it, so the store
+  // streams from memory once); for Eigen's product, 512 (keeps the workspace small).
+  const int kChunk = kernels::kHandKernels ? 64 : 512;
+  for (int first = 0; first < state_count_; first += kChunk) {
+    const int count = std::min(kChunk, state_count_ - first);
+    if (settings_.bf16) {
+      value_columns_bf16_.resize(count);
+      for (int j = 0; j < count; ++j) value_columns_bf16_[j] = column_bf16(first + j);
+      model_.values_bf16(theta_.data(), value_columns_bf16_.data(), count, out.middleCols(first, count));
+    } else {
+      model_.values(theta_.data(), state_features().middleCols(first, count), out.middleCols(first, count));
+    }
+  }
+}
+
+void MicaRL::targets(Eigen::VectorXf& out) {
+  delta_.resize(network_.action_count(), state_count_);
+  delta_values(delta_);
+  out.resize(transitions_.size());
+  compute_targets(transitions_, q_old_, delta_, static_cast<float>(settings_.gamma), out.data());
+}
+
+double MicaRL::fit_delta() {
+  const int count = transitions_.size(), batch = settings_.batch;
+  const int batches = count / batch;  // the last incomplete minibatch is dropped
+  order_.resize(count);
+  std::iota(order_.begin(), order_.end(), 0);
+  batch_columns_.resize(batch);
+  batch_actions_.resize(batch);
+  batch_targets_.resize(batch);
+  targets_.resize(count);
+  delta_.resize(network_.action_count(), state_count_);
+  if (settings_.bf16) {
+    round_store();
+    batch_columns_bf16_.resize(batch);
+  }
+  double last_loss = 0;
+  for (int epoch = 1; epoch <= settings_.epochs; ++epoch) {
+    // Alg. 1, targets (Eq. 4) for every transition with delta^{e-1} (delta^0 = 0).
+    if (epoch == 1)
+      delta_.setZero();
+    else
+      delta_values(delta_);
+    compute_targets(transitions_, q_old_, delta_, static_cast<float>(settings_.gamma), targets_.data());
+
+    // Alg. 1, "obtain delta^e by SGD": one pass of Adam over shuffled minibatches (Eq. 5),
+    // a fresh Adam state every epoch.
+    adam_.resize(theta_.size());
+    for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
+    double total = 0;
+    for (int m = 0; m < batches; ++m) {
+      for (int j = 0; j < batch; ++j) {
+        const int t = order_[m * batch + j];
+        batch_columns_[j] = store_.data() + transitions_.state[t] * store_rows_;  // old features: computed once
+        if (settings_.bf16) batch_columns_bf16_[j] = column_bf16(transitions_.state[t]);
+        batch_actions_[j] = transitions_.action[t];
+        batch_targets_[j] = targets_[t];
+      }
+      if (settings_.bf16)
+        total += model_.train_step_bf16(theta_.data(), batch_columns_bf16_.data(), batch, batch_actions_.data(),
+                                        batch_targets_.data(), grad_.data(), adam_);
+      else
+        total += model_.train_step(theta_.data(), batch_columns_.data(), batch, batch_actions_.data(),
+                                   batch_targets_.data(), grad_.data(), adam_);
+    }
+    last_loss = batches ? total / batches : 0;
+    if (!std::isfinite(last_loss))
+      throw Divergence("the loss is not finite at iteration " + std::to_string(iteration_ + 1) +
+                       ", epoch " + std::to_string(epoch));
+  }
+  return last_loss;
+}
+
+void MicaRL::merge() {
+  const int d = network_.feature_size(), n = model_.block_size(), actions = model_.actions();
+  // The trained block joins the cascade, frozen from now on (without the store's padding rows).
+  network_.add_block(model_.block_weights_t(theta_.data()).topRows(d), model_.block_bias(theta_.data()));
+  // delta_i = W_delta phi_i(s) + b_delta with W_delta = [W_do, W_dn] over phi_i = [phi_{i-1}; h_i].
+  Eigen::MatrixXf delta_weights(actions, d + n);
+  delta_weights.leftCols(d) = model_.delta_old_t(theta_.data()).topRows(d).transpose();
+  delta_weights.rightCols(n) = model_.delta_new(theta_.data());
+  // Alg. 1: Q_i = Q_{i-1} + delta^E; Eq. 2: the sum head adds Q_i.
+  network_.merge(delta_weights, model_.delta_bias(theta_.data()));
+  if (!network_.heads_finite())
+    throw Divergence("the heads are not finite after iteration " + std::to_string(iteration_ + 1));
+  ++iteration_;
+}
+
+IterationResult MicaRL::iterate() {
+  IterationResult out;
+  collect_transitions();
+  out.reward = returns_.mean();  // pi_i's rollouts, before the update
+  add_block();
+  out.loss = fit_delta();
+  // delta^E at every state, for the statistics of the new policy below.
+  delta_.resize(network_.action_count(), state_count_);
+  delta_values(delta_);
+  merge();
+
+  // pi_{i+1} ∝ pi_i exp(eta Q_i) with Q_i = Q_{i-1} + delta^E, over the iteration's states s.
+  const int count = transitions_.size(), actions = network_.action_count();
+  const float eta = static_cast<float>(settings_.eta);
+  Eigen::MatrixXf logits_old(actions, count), logits_new(actions, count);
+  for (int k = 0; k < count; ++k) {
+    const int s = transitions_.state[k];
+    logits_old.col(k) = eta * sum_old_.col(s);
+    logits_new.col(k) = eta * (sum_old_.col(s) + q_old_.col(s) + delta_.col(s));
+  }
+  Eigen::MatrixXf log_old(actions, count), log_new(actions, count);
+  log_softmax_columns(logits_old, log_old);
+  log_softmax_columns(logits_new, log_new);
+  out.entropy = mean_normalized_entropy(log_new);
+  out.kl = mean_kl(log_new, log_old);
+  out.steps = steps_;
+  out.hidden = network_.hidden_units();
+  return out;
+}
+
+void MicaRL::log_policy(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::Ref<Eigen::MatrixXf> out) const {
+  Eigen::MatrixXf phi(network_.feature_size(), observations.cols());
+  network_.features(observations, phi);
+  Eigen::MatrixXf logits(network_.action_count(), observations.cols());
+  network_.sum_values(phi, logits);
+  logits *= static_cast<float>(settings_.eta);
+  log_softmax_columns(logits, out);
+}
+
+void MicaRL::act(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions, Rng& rng) const {
+  Eigen::MatrixXf phi(network_.feature_size(), observations.cols());
+  network_.features(observations, phi);
+  Eigen::MatrixXf logits(network_.action_count(), observations.cols());
+  network_.sum_values(phi, logits);
+  for (Eigen::Index j = 0; j < observations.cols(); ++j) actions[j] = sample(logits.col(j).data(), rng);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The `train --algo micarl` command
+
+namespace {
+
+void add_micarl_options(po::options_description& o) {
+  const MicaRLSettings d;
+  o.add_options()
+      ("n", po::value<int>()->default_value(d.block_size), "hidden units added per iteration")
+      ("eta", po::value<double>()->default_value(d.eta, "0.1"), "inverse temperature: pi ∝ exp(eta * sum of past Q)")
+      ("epochs", po::value<int>()->default_value(d.epochs), "E, fitted-Q epochs per iteration (the paper's 64; the authors' code ran 65)")
+      ("iterations", po::value<int>()->default_value(d.iterations), "NB_ITER, policy iterations")
+      ("samples", po::value<int>()->default_value(d.samples), "NB_SAMP, transitions collected per iteration")
+      ("batch", po::value<int>()->default_value(d.batch), "minibatch size")
+      ("lr", po::value<double>()->default_value(d.lr, "0.001"), "Adam learning rate")
+      ("gamma", po::value<double>()->default_value(d.gamma, "0.99"), "discount")
+      ("activation", po::value<std::string>()->default_value("tanh"), "activation of the hidden units: tanh|relu")
+      ("envs", po::value<int>()->default_value(d.envs),
+       "K environment copies stepped together during collection, so that choosing their actions is one "
+       "batched product (1: one environment, the authors' sampling; with 16 each copy still makes 625 "
+       "steps per iteration, more than an episode's 500)")
+      ("precision", po::value<std::string>()->default_value("fp32"),
+       "fp32|bf16: the inputs of training's products (feature store, block and delta weights) as float, or "
+       "rounded to bfloat16 with float sums (master weights, heads, Adam and acting stay float; needs a CPU "
+       "with AVX512_BF16)")
+      ("scale-states", po::value<std::string>()->default_value("all"),
+       "all|s: the states whose pre-activations scale and centre a new unit: every state stored in the "
+       "iteration (s, the last s' of each copy, reset states), or the transitions' states s only (the "
+       "authors' code)");
+}
+
+void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
+  const MicaRLSettings s = micarl_settings(vm);
+  check_micarl_limits(s, spec.env_id);     // float range and memory, before any work
+  MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
+  Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
+  // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.
+  const double obs = agent.network().input_size(), n = s.block_size;
+  RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet,
+             [=](long i) { return obs + n * static_cast<double>(i); });
+  // A checkpoint of this command: resume after its last iteration (src/io/checkpoint.hpp).
+  const RunCheckpoint checkpoint(spec.out, spec.settings, spec.restart_stale_checkpoint);
+  if (auto saved = checkpoint.load()) {
+    log.resume(*saved);
+    agent.load(*saved);
+    saved->get_rng(eval_rng);
+    saved->expect_end();
+  }
+  for (int i = agent.iteration() + 1; i <= s.iterations; ++i) {
+    const IterationResult r = agent.iterate();
+    RunRow row;
+    row.iteration = i;
+    row.steps = r.steps;
+    row.reward = r.reward;
+    // pi_{i+1} on fresh episodes of a separate environment, sampling from the policy.
+    row.eval_reward = evaluate_policy(spec.env_id, spec.eval_episodes, eval_rng,
+                                      [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions) {
+                                        agent.act(obs, actions, eval_rng);
+                                      });
+    row.loss = r.loss;
+    row.entropy = r.entropy;
+    row.kl = r.kl;
+    row.hidden = r.hidden;
+    log.add(row);
+    if (checkpoint.enabled()) {
+      CheckpointWriter state;
+      log.save(state);
+      agent.save(state);
+      state.put_rng(eval_rng);
+      checkpoint.save(state);
+    }
+  }
+  log.finish();
+  checkpoint.remove();
+}
+
+}  // namespace
+
+MicaRLSettings micarl_settings(const po::variables_map& vm) {
+  for (const char* name : {"n", "epochs", "iterations", "samples", "batch", "envs"}) require_positive<int>(vm, name);
+  for (const char* name : {"eta", "lr"}) require_positive<double>(vm, name);
+  MicaRLSettings s;
+  s.block_size = vm["n"].as<int>();
+  s.eta = vm["eta"].as<double>();
+  s.epochs = vm["epochs"].as<int>();
+  s.iterations = vm["iterations"].as<int>();
+  s.samples = vm["samples"].as<int>();
+  s.batch = vm["batch"].as<int>();
+  s.lr = vm["lr"].as<double>();
+  s.gamma = vm["gamma"].as<double>();
+  s.envs = vm["envs"].as<int>();
+  if (!(s.gamma >= 0 && s.gamma <= 1)) throw ConfigError("--gamma must be in [0, 1] (got " + std::to_string(s.gamma) + ")");
+  if (s.batch > s.samples) throw ConfigError("--batch must not exceed --samples");
+  if (s.envs > s.samples) throw ConfigError("--envs must not exceed --samples");
+  const std::string precision = vm["precision"].as<std::string>();
+  if (precision != "fp32" && precision != "bf16")
+    throw ConfigError("--precision must be fp32 or bf16 (got '" + precision + "')");
+  s.bf16 = precision == "bf16";
+  if (s.bf16 && !kBf16Kernels)
+    throw ConfigError("--precision bf16 needs the bf16 kernels: this binary was built for a CPU without "
+                      "AVX512_BF16 (use fp32, or build with -march for a CPU that has it)");
+  const std::string scale_states = vm["scale-states"].as<std::string>();
+  if (scale_states != "all" && scale_states != "s")
+    throw ConfigError("--scale-states must be all or s (got '" + scale_states + "')");
+  s.scale_over_s = scale_states == "s";
+  try {
+    s.activation = parse_activation(vm["activation"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--activation: ") + e.what());
+  }
+  return s;
+}
+
+Algorithm micarl_algorithm() {
+  return {"micarl", "the paper's algorithm (Alg. 1): cascade network, Boltzmann policy over the sum of past Q",
+          add_micarl_options, run_micarl, [](const po::variables_map& vm, const RunSpec& spec) {
+            return micarl_run_seconds(micarl_settings(vm), make_environment(spec.env_id)->observation_size());
+          }};
+}
+
+}  // namespace micarl

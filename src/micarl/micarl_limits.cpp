@@ -1,0 +1,67 @@
+#include "micarl/micarl_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "environment.hpp"
+#include "common/input_checks.hpp"
+
+namespace micarl {
+
+double micarl_logit_bound(const MicaRLSettings& s, double max_abs_reward) {
+  const double steps = static_cast<double>(s.iterations) * s.samples;
+  const double horizon = s.gamma < 1 ? std::min(1 / (1 - s.gamma), steps) : steps;
+  return s.eta * s.iterations * max_abs_reward * horizon;
+}
+
+double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions) {
+  const double n = s.block_size, blocks = s.iterations, a = actions;
+  const double features = input_size + blocks * n;
+  const double rows = std::ceil(features / 16) * 16;
+  const double columns = static_cast<double>(s.samples) + s.envs + std::max(64, s.samples / 8);
+  const double store = rows * columns;
+  const double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
+  const double heads = 2 * a * features;
+  const double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
+  const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
+  // --precision bf16: the store's bf16 copy (rows padded to 32) and F's, at 2 bytes a value.
+  const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + n + a)) : 0;
+  return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
+}
+
+double micarl_run_seconds(const MicaRLSettings& s, int input_size) {
+  constexpr double kSecondsPerMultiplyAdd = 4.418e-11, kSecondsPerTransition = 9.44e-6;
+  const double n = s.block_size, epochs = s.epochs;
+  const double acting_penalty = s.envs >= 16 ? 1 : 1 + 2 * (16.0 - s.envs) / 15;  // 3 with one copy
+  double per_state = 0;  // multiply-adds per collected transition, over the whole run
+  for (int i = 1; i <= s.iterations; ++i)
+    per_state += epochs * (input_size + n * (i - 1)) * n + acting_penalty * n * n * i * static_cast<double>(i) / 2;
+  const double transitions = static_cast<double>(s.iterations) * s.samples;
+  return s.samples * per_state * kSecondsPerMultiplyAdd + transitions * kSecondsPerTransition;
+}
+
+void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {
+  const auto env = make_environment(env_id);
+  char message[512];
+  const double logit = micarl_logit_bound(s, env->max_abs_reward());
+  if (!(logit <= kLargestLogit)) {
+    std::snprintf(message, sizeof message,
+                  "--eta %g is too large for float: eta * iterations * max|r| / (1 - gamma) = %g * %d * %g * %g = %g "
+                  "exceeds %g (logits must stay far below float's 3.4e38)",
+                  s.eta, s.eta, s.iterations, env->max_abs_reward(), logit / (s.eta * s.iterations * env->max_abs_reward()),
+                  logit, kLargestLogit);
+    throw ConfigError(message);
+  }
+  const double needed = micarl_memory_bytes(s, env->observation_size(), env->action_count());
+  const double available = machine_memory_bytes();
+  if (available > 0 && needed > available) {
+    std::snprintf(message, sizeof message,
+                  "this run needs about %.3g GB of memory at its last iteration (--n %d, --iterations %d, --samples %d, "
+                  "--envs %d), more than the %.3g GB this machine has (MemTotal in /proc/meminfo)",
+                  needed / 1e9, s.block_size, s.iterations, s.samples, s.envs, available / 1e9);
+    throw ConfigError(message);
+  }
+}
+
+}  // namespace micarl

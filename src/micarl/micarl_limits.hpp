@@ -1,0 +1,33 @@
+// What a MicaRL run must fit in, checked before it starts (issue 8): float range for its logits
+// and the machine's memory for its largest iteration; and how long it takes (issue 11).
+#pragma once
+#include <string>
+
+#include "micarl/micarl.hpp"
+
+namespace micarl {
+
+// The largest logit the policy may compute: pi ∝ exp(eta * sum_{k<i} Q_k) with at most
+// `iterations` Q-functions, each bounded by |Q| <= max|r| * H where H = 1/(1-gamma) (or, for
+// gamma = 1, the run's whole number of steps). eta * iterations * max|r| * H must stay below this
+// bound, eight orders of magnitude under FLT_MAX (3.4e38), so that the float logits, their sums
+// over actions and KL terms of log-probabilities that large stay finite.
+constexpr double kLargestLogit = 1e30;
+double micarl_logit_bound(const MicaRLSettings& s, double max_abs_reward);
+
+// Bytes a run needs at its last iteration: the feature store (input + iterations * n rounded up
+// to 16 rows, samples + envs + max(64, samples / 8) columns), the frozen blocks, the heads, the
+// trainable block with its gradient and Adam moments, and the per-state head values.
+double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions);
+
+// Seconds a run takes alone on one core of the machine of REPRODUCE.md (AVX-512 kernels): the
+// multiply-adds of training (iteration i: samples * E epochs through a block of n units reading
+// input + n (i - 1) features) and of acting (about n^2 i^2 / 2 per state through the frozen blocks,
+// three times dearer per state with one environment copy than with 16), plus a cost per
+// transition. Its two constants fit the measured CartPole n = 10 (31 s) and Acrobot n = 50 (547 s).
+double micarl_run_seconds(const MicaRLSettings& s, int input_size);
+
+// ConfigError when the logit bound or the memory (vs MemTotal) is exceeded.
+void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id);
+
+}  // namespace micarl

@@ -1,0 +1,66 @@
+// `micarl claims`: a verdict on each of the paper's claims (FACTS §6), computed from the stored
+// runs, and on each of the package's own choices (the ablations).
+//
+// Each claim is split into checks, a row each: the statement, a measurable criterion, the
+// estimate on the stored seeds with its 95% bootstrap interval over seeds (src/results/seed_statistics),
+// and a three-way verdict: "holds" when the whole interval satisfies the criterion, "does not
+// hold" when none of it does, "inconclusive at 5 seeds" otherwise (with about how many seeds
+// would decide it). A check whose runs are not all stored says so instead of guessing.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+namespace micarl {
+
+struct ClaimCheck {
+  std::string claim;      // "C1"
+  std::string what;       // the paper's statement, in our words
+  std::string criterion;  // the measurable test we apply
+  std::string measured;   // the estimate, its interval and the numbers behind it
+  std::string verdict;    // "holds", "does not hold", "inconclusive at 5 seeds ...", "not run"
+};
+
+// One of the package's choices against the authors' (issue 9): the default configuration and
+// the variant that makes the authors' choice, compared on final reward, loss and entropy.
+struct AblationCheck {
+  std::string choice;    // what the variant changes, in words
+  std::string baseline;  // configuration with the package's default
+  std::string variant;   // the same with the authors' choice
+  std::vector<std::string> metrics;  // one cell per metric: difference, interval, P(variant > default)
+  std::string verdict;   // "makes a difference", "makes no difference at 5 seeds", "not run"
+};
+
+struct ClaimInputs {
+  std::string results_dir = "results";          // holds runs/CONFIG/seedK.csv
+  std::string anchors_dir;                      // the authors' own numbers (default RESULTS/anchors)
+  std::map<std::string, std::string> best;      // env id -> "nN-etaX", the paper's best MicaRL setting
+  std::vector<int> seeds = {1, 2, 3, 4, 5};
+  std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
+};
+
+// The grid of `make sweep` (Sec. 5, claim C5): seed 1 of every n, eta and E (epochs) per environment,
+// stored as RESULTS/runs/sweep_config(...)/seed1.csv.
+inline const std::vector<int> kSweepN = {10, 20, 50};
+inline const std::vector<std::string> kSweepEta = {"0.01", "0.1", "0.5", "1", "5"};  // as the Makefile spells them
+inline const std::vector<int> kSweepEpochs = {64, 128};
+// "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
+std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);
+
+std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
+std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
+// "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
+// provisional (...)" (without a final period).
+std::string verdict_summary(const std::vector<ClaimCheck>& checks);
+std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
+// The ablations' table of that report (also a block of REPRODUCE.md, src/results/report.hpp).
+std::string ablations_markdown(const std::vector<AblationCheck>& ablations);
+// The same rows as LaTeX longtables (booktabs), for paper/article.tex.
+std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
+
+// argv[0] is "claims": --results DIR --best ENV=nN-etaX ... [--ablation CONFIG:SUFFIX ...] --out FILE.md
+// [--report REPORT.md | --check-report REPORT.md] (the generated blocks of src/results/report.hpp: rewritten,
+// or compared with --out's file too, exit 1 when one is stale).
+int claims_command(int argc, char** argv);
+
+}  // namespace micarl

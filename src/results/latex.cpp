@@ -1,0 +1,102 @@
+#include "results/latex.hpp"
+
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+namespace micarl {
+
+std::string latex_text(const std::string& markdown) {
+  std::string out;
+  bool bold = false, code = false;
+  for (size_t k = 0; k < markdown.size(); ++k) {
+    const char c = markdown[k];
+    if (c == '*' && k + 1 < markdown.size() && markdown[k + 1] == '*') {
+      out += bold ? "}" : "\\textbf{";
+      bold = !bold;
+      ++k;
+      continue;
+    }
+    if (c == '`') {
+      out += code ? "}" : "\\texttt{";
+      code = !code;
+      continue;
+    }
+    switch (c) {
+      case '\\': out += "\\textbackslash{}"; break;
+      case '&': case '%': case '$': case '#': case '_': case '{': case '}': out += std::string("\\") + c; break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      case '|': out += "\\textbar{}"; break;
+      case '<': out += "\\textless{}"; break;
+      case '>': out += "\\textgreater{}"; break;
+      default: out += c;
+    }
+  }
+  if (bold) out += "}";
+  if (code) out += "}";
+  return out;
+}
+
+}  // namespace micarl
+
+namespace micarl {
+
+namespace {
+
+// One table's rows (cells already LaTeX) as a longtable of equal raggedright columns.
+std::string longtable(const std::vector<std::vector<std::string>>& rows) {
+  // The first column (names) a quarter of the line, the others share the rest; each less its padding.
+  const size_t columns = rows.front().size();
+  const auto column = [](double share) {
+    char spec[96];
+    std::snprintf(spec, sizeof spec, ">{\\raggedright\\arraybackslash}p{\\dimexpr %.3f\\linewidth-2\\tabcolsep\\relax}", share);
+    return std::string(spec);
+  };
+  std::string tex = "\\begin{longtable}{@{}";
+  if (columns == 1) tex += column(1.0);
+  for (size_t k = 0; columns > 1 && k < columns; ++k) tex += column(k == 0 ? 0.25 : 0.75 / static_cast<double>(columns - 1));
+  tex += "@{}}\n\\toprule ";
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t k = 0; k < rows[r].size(); ++k) tex += (k ? " & " : "") + rows[r][k];
+    tex += r == 0 ? " \\\\ \\midrule\\endhead\n" : " \\\\\n";
+  }
+  return tex + "\\bottomrule\n\\end{longtable}\n";
+}
+
+// The cells of "| a | b |" (a cell's own text never holds " | ").
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells;
+  const std::string inner = line.substr(2, line.size() >= 4 ? line.size() - 4 : 0);
+  for (size_t from = 0;;) {
+    const size_t bar = inner.find(" | ", from);
+    cells.push_back(latex_text(inner.substr(from, bar == std::string::npos ? std::string::npos : bar - from)));
+    if (bar == std::string::npos) return cells;
+    from = bar + 3;
+  }
+}
+
+}  // namespace
+
+std::string markdown_table_latex(const std::string& markdown) {
+  std::string tex;
+  std::vector<std::vector<std::string>> rows;  // the table being read
+  const auto flush = [&] {
+    if (!rows.empty()) tex += longtable(rows);
+    rows.clear();
+  };
+  std::istringstream in(markdown);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("|---", 0) == 0) continue;  // the rule under a header
+    if (line.rfind("| ", 0) == 0) {
+      rows.push_back(cells_of(line));
+      continue;
+    }
+    flush();
+    if (!line.empty()) tex += latex_text(line) + "\n";
+  }
+  flush();
+  return tex;
+}
+
+}  // namespace micarl

@@ -1,0 +1,450 @@
+#include "results/report.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "environment.hpp"
+#include "io/provenance.hpp"
+#include "results/results_table.hpp"
+#include "results/seed_statistics.hpp"
+
+namespace micarl {
+
+namespace {
+
+const char* kMissing = "–";  // a cell without a value
+
+// ---------------------------------------------------------------------------------------------
+// Cells.
+
+std::string formatted(const char* format, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+std::string number(double x) { return formatted("%.4g", x); }
+
+// "mean ± std" of the values that are not NaN (population std, as the mean CSVs' NAME_std), or
+// "–" when none is.
+std::string mean_std(const std::vector<double>& values) {
+  std::vector<double> present;
+  for (double x : values)
+    if (!std::isnan(x)) present.push_back(x);
+  if (present.empty()) return kMissing;
+  const double mean = mean_of(present);
+  double var = 0;
+  for (double x : present) var += (x - mean) * (x - mean);
+  return number(mean) + " ± " + formatted("%.2g", std::sqrt(var / static_cast<double>(present.size())));
+}
+
+// "31 s", "9.1 min", "2.3 h".
+std::string duration(double seconds) {
+  if (seconds < 120) return formatted("%.0f s", seconds);
+  if (seconds < 7200) return formatted("%.1f min", seconds / 60);
+  return formatted("%.1f h", seconds / 3600);
+}
+
+std::string joined(const std::vector<std::string>& words, const std::string& separator) {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : separator) + w;
+  return s;
+}
+
+// "| a | b |\n".
+std::string row(const std::vector<std::string>& cells) { return "| " + joined(cells, " | ") + " |\n"; }
+// The header and its rule.
+std::string header(const std::vector<std::string>& cells) {
+  std::string rule = "|";
+  for (size_t k = 0; k < cells.size(); ++k) rule += "---|";
+  return row(cells) + rule + "\n";
+}
+
+std::string runs_word(int n) { return std::to_string(n) + (n == 1 ? " run" : " runs"); }
+
+bool stored(const std::string& path) { return std::filesystem::is_regular_file(path); }
+
+// ---------------------------------------------------------------------------------------------
+// The kinds.
+
+using Args = std::vector<std::string>;
+
+void takes_no_arguments(const std::string& kind, const Args& args) {
+  if (!args.empty()) throw std::invalid_argument(kind + " takes no arguments (got '" + joined(args, " ") + "')");
+}
+
+// summary: the verdict counts, as results/claims.md gives them.
+std::string summary_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("summary", args);
+  return verdict_summary(s.checks) + ".\n";
+}
+
+// verdicts C1 C3 ...: the checks of those claims, in the report's order.
+std::string verdicts_block(const Args& args, const ReportSources& s) {
+  if (args.empty()) throw std::invalid_argument("verdicts takes the claims to show (verdicts C1 C3 ...)");
+  for (const auto& claim : args)
+    if (std::none_of(s.checks.begin(), s.checks.end(), [&](const ClaimCheck& c) { return c.claim == claim; }))
+      throw std::invalid_argument("verdicts: no check of claim '" + claim + "'");
+  std::string md = header({"claim", "statement", "measured", "verdict"});
+  for (const auto& c : s.checks)
+    if (std::find(args.begin(), args.end(), c.claim) != args.end()) md += row({c.claim, c.what, c.measured, "**" + c.verdict + "**"});
+  return md;
+}
+
+// final-values CONFIG...: each configuration's final values over its stored seeds.
+std::string final_values_block(const Args& args, const ReportSources& s) {
+  if (args.empty()) throw std::invalid_argument("final-values takes the configurations to show (final-values CONFIG ...)");
+  const auto& seeds = s.inputs.seeds;
+  std::string md = header({"configuration", "seeds", "final reward: mean ± std", "per seed", "final evaluation reward",
+                           "final loss", "final entropy", "final KL"});
+  for (const auto& config : args) {
+    std::vector<ResultsTable> runs;
+    std::vector<std::string> per_seed;
+    for (int seed : seeds) {
+      const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
+      if (!stored(path)) {
+        per_seed.push_back(kMissing);
+        continue;
+      }
+      runs.push_back(read_results(path));  // a malformed stored file is an error
+      per_seed.push_back(number(final_value(runs.back(), "reward")));
+    }
+    std::vector<std::string> cells = {"`" + config + "`"};
+    if (runs.empty()) {
+      cells.resize(8, "not run");
+    } else {
+      const auto finals = [&runs](const std::string& column) {
+        std::vector<double> v;
+        for (const auto& run : runs) v.push_back(final_value(run, column));
+        return mean_std(v);
+      };
+      cells.push_back(runs.size() == seeds.size() ? std::to_string(seeds.size())
+                                                  : std::to_string(runs.size()) + " of " + std::to_string(seeds.size()));
+      cells.insert(cells.end(), {finals("reward"), joined(per_seed, ", "), finals("eval_reward"), finals("loss"),
+                                 finals("entropy"), finals("kl")});
+    }
+    md += row(cells);
+  }
+  return md;
+}
+
+// sweep ENV: seed 1's final training reward over the grid, eta by rows, (n, E) by columns.
+std::string sweep_block(const Args& args, const ReportSources& s) {
+  if (args.size() != 1) throw std::invalid_argument("sweep takes one environment id (sweep CartPole-v1)");
+  const std::string& env = args[0];
+  const auto& known = environment_ids();
+  if (std::find(known.begin(), known.end(), env) == known.end())
+    throw std::invalid_argument("sweep: unknown environment '" + env + "'");
+  std::vector<std::string> columns = {"eta"};
+  for (int n : kSweepN)
+    for (int e : kSweepEpochs) columns.push_back("n = " + std::to_string(n) + ", E = " + std::to_string(e));
+  std::string md = header(columns);
+  int found = 0, settings = 0;
+  for (const auto& eta : kSweepEta) {
+    std::vector<std::string> cells = {eta};
+    for (int n : kSweepN)
+      for (int e : kSweepEpochs) {
+        const std::string path = s.inputs.results_dir + "/runs/" + sweep_config(env, n, eta, e) + "/seed1.csv";
+        ++settings;
+        if (!stored(path)) {
+          cells.push_back(kMissing);
+          continue;
+        }
+        ++found;
+        cells.push_back(number(final_value(read_results(path), "reward")));
+      }
+    md += row(cells);
+  }
+  return md + "\n" + std::to_string(found) + " of " + std::to_string(settings) + " settings stored.\n";
+}
+
+// The class of runs a configuration's folder belongs to: its name, except in the sweep, whose
+// five eta of one (env, n, E) make one class, "sweep micarl-ENV-nN-EE".
+std::string run_class(const std::string& config) {
+  static const std::regex sweep("sweep/(.*-n[0-9]+)-eta[^-]*-(E[0-9]+)");
+  std::smatch m;
+  if (std::regex_match(config, m, sweep)) return "sweep " + m[1].str() + "-" + m[2].str();
+  return config;
+}
+
+// A provenance file's wall_seconds.
+double wall_seconds(const std::string& text, const std::string& path) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(x) || x < 0)
+    throw ResultsFileError(path + ": wall_seconds '" + text + "' is not a number of seconds");
+  return x;
+}
+
+// "median (min–max)" and the total of some wall times, "–" for none.
+std::vector<std::string> time_cells(std::vector<double> seconds) {
+  if (seconds.empty()) return {kMissing, kMissing};
+  const auto [low, high] = std::minmax_element(seconds.begin(), seconds.end());
+  double total = 0;
+  for (double x : seconds) total += x;
+  return {duration(median_of(seconds)) + " (" + duration(*low) + "–" + duration(*high) + ")", duration(total)};
+}
+
+// The wall time of each stored seed of CONFIG that has one in its provenance.
+std::vector<double> stored_wall_times(const ReportSources& s, const std::string& config) {
+  std::vector<double> seconds;
+  for (int seed : s.inputs.seeds) {
+    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance";
+    const auto provenance = read_provenance(path);
+    const auto wall = provenance.find("wall_seconds");
+    if (wall != provenance.end()) seconds.push_back(wall_seconds(wall->second, path));
+  }
+  return seconds;
+}
+
+// cost: the wall time of the stored runs, per class of runs, from their provenance files.
+std::string cost_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("cost", args);
+  struct RunClass {
+    int stored = 0;
+    std::vector<double> seconds;  // of those with a provenance that gives one
+  };
+  std::map<std::string, RunClass> classes;
+  std::map<std::string, int> cpus;
+  int resumed = 0;
+  for (const auto& [config, files] : stored_configurations(s.inputs.results_dir + "/runs")) {
+    RunClass& c = classes[run_class(config)];
+    for (const auto& file : files) {
+      ++c.stored;
+      const std::string path = provenance_path(file.second);
+      const auto provenance = read_provenance(path);
+      const auto wall = provenance.find("wall_seconds");
+      if (wall == provenance.end()) continue;
+      c.seconds.push_back(wall_seconds(wall->second, path));
+      const auto cpu = provenance.find("cpu");
+      if (cpu != provenance.end()) ++cpus[cpu->second];
+      const auto again = provenance.find("resumed_from_checkpoint");
+      resumed += again != provenance.end() && again->second == "yes";
+    }
+  }
+  std::string md = header({"runs of", "stored", "with provenance", "wall time per run: median (min–max)", "total"});
+  RunClass all;
+  for (const auto& [name, c] : classes) {
+    const auto times = time_cells(c.seconds);
+    md += row({"`" + name + "`", std::to_string(c.stored), std::to_string(c.seconds.size()), times[0], times[1]});
+    all.stored += c.stored;
+    all.seconds.insert(all.seconds.end(), c.seconds.begin(), c.seconds.end());
+  }
+  const auto times = time_cells(all.seconds);
+  md += row({"**all**", std::to_string(all.stored), std::to_string(all.seconds.size()), times[0], times[1]});
+  std::vector<std::string> seen;
+  for (const auto& [cpu, n] : cpus) seen.push_back(cpu + " (" + runs_word(n) + ")");
+  md += "\n" + (seen.empty() ? std::string("No provenance names a CPU.") : (seen.size() == 1 ? "CPU: " : "CPUs: ") + joined(seen, ", ") + ".");
+  md += resumed ? " " + runs_word(resumed) + " resumed from a checkpoint: the wall time of each counts its work before and after the checkpoint, not the work lost after it.\n"
+                : std::string(" No run resumed from a checkpoint.\n");
+  return md;
+}
+
+// ablations: the package's own choices against the authors', the table of results/claims.md.
+std::string ablations_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("ablations", args);
+  if (s.ablations.empty()) throw std::invalid_argument("ablations: no --ablation given to claims");
+  return ablations_markdown(s.ablations);
+}
+
+// The final value of COLUMN in each stored seed of CONFIG (none: empty).
+std::vector<double> stored_finals(const ReportSources& s, const std::string& config, const std::string& column) {
+  std::vector<double> finals;
+  for (int seed : s.inputs.seeds) {
+    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
+    if (stored(path)) finals.push_back(final_value(read_results(path), column));
+  }
+  return finals;
+}
+
+// anchors: the authors' own numbers beside ours. Their code run on this machine (CartPole-v1,
+// n = 10, eta = 0.1, each of their seeds), and the curves of their repository's figures (the
+// final value of each algorithm's curve), against the same configurations here.
+std::string anchors_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("anchors", args);
+  const std::string dir = s.inputs.anchors_dir.empty() ? s.inputs.results_dir + "/anchors" : s.inputs.anchors_dir;
+  const auto best = [&s](const std::string& env) {
+    const auto it = s.inputs.best.find(env);
+    if (it == s.inputs.best.end()) throw std::invalid_argument("anchors: no --best setting for " + env);
+    return "micarl-" + env + "-" + it->second;
+  };
+  // Their KL averages over the actions: times |A| (2 on CartPole) it is ours, up to their 1e-12.
+  const double kCartPoleActions = 2;
+  std::string md = header({"CartPole-v1, n = 10, eta = 0.1", "seeds", "final reward: mean ± std", "per seed", "final loss",
+                           "final entropy", "final KL (ours: summed over actions)", "wall time per run: median (min–max)"});
+  std::vector<double> reward, loss, entropy, kl, seconds;
+  std::vector<std::string> per_seed;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const std::string path = dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv";
+    if (!stored(path)) continue;
+    const ResultsTable run = read_results(path, ResultsKind::any);
+    reward.push_back(final_value(run, "reward"));
+    per_seed.push_back(number(reward.back()));
+    loss.push_back(final_value(run, "loss"));
+    entropy.push_back(final_value(run, "entropy"));
+    kl.push_back(kCartPoleActions * final_value(run, "kl"));
+    double total = 0;
+    for (double x : run.values("seconds")) total += x;
+    seconds.push_back(total);
+  }
+  if (reward.empty()) throw std::invalid_argument("anchors: no authors-code/authors-cartpole-n10-eta0.1-seedK.csv under " + dir);
+  md += row({"the authors' code, run on this machine", std::to_string(reward.size()), mean_std(reward), joined(per_seed, ", "),
+             mean_std(loss), mean_std(entropy), mean_std(kl), time_cells(seconds)[0]});
+  const std::string ours = best("CartPole-v1");
+  const auto ours_reward = stored_finals(s, ours, "reward");
+  std::vector<std::string> ours_seeds;
+  for (double x : ours_reward) ours_seeds.push_back(number(x));
+  md += row({"this package, `" + ours + "`", std::to_string(ours_reward.size()), mean_std(ours_reward), joined(ours_seeds, ", "),
+             mean_std(stored_finals(s, ours, "loss")), mean_std(stored_finals(s, ours, "entropy")),
+             mean_std(stored_finals(s, ours, "kl")), time_cells(stored_wall_times(s, ours))[0]});
+  // Their repository's figures: what each curve ends at (the last 10 of its 100 points), against
+  // the curve the paper plots here (MicaRL's training reward, the baselines' evaluation reward).
+  md += "\n" + header({"the authors' repository figure, final reward", "MicaRL: figure", "MicaRL: here", "DQN: figure",
+                       "DQN: here", "A2C: figure", "A2C: here"});
+  for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1"}) {
+    const std::string path = dir + "/authors-repository-figures/" + env + ".csv";
+    if (!stored(path)) continue;
+    const ResultsTable figure = read_results(path, ResultsKind::any);
+    std::vector<std::string> cells = {env};
+    for (const auto& [algo, config, column] : {std::tuple<std::string, std::string, std::string>{"MicaRL", best(env), "reward"},
+                                               {"DQN", "dqn-" + env, "eval_reward"},
+                                               {"A2C", "a2c-" + env, "eval_reward"}}) {
+      cells.push_back(number(final_value(figure, "reward_" + algo)));
+      cells.push_back(mean_std(stored_finals(s, config, column)));
+    }
+    md += row(cells);
+  }
+  return md;
+}
+
+using Renderer = std::string (*)(const Args&, const ReportSources&);
+const std::map<std::string, Renderer>& renderers() {
+  static const std::map<std::string, Renderer> kinds = {{"summary", summary_block},
+                                                         {"verdicts", verdicts_block},
+                                                         {"final-values", final_values_block},
+                                                         {"sweep", sweep_block},
+                                                         {"cost", cost_block},
+                                                         {"ablations", ablations_block},
+                                                         {"anchors", anchors_block}};
+  return kinds;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The markers.
+
+const std::string kBegin = "<!-- begin generated:", kBeginWord = "<!-- begin generated", kEnd = "<!-- end generated -->",
+                  kEndWord = "<!-- end generated", kClose = "-->";
+
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n"), last = s.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+}  // namespace
+
+std::string ReportPart::name() const { return args.empty() ? kind : kind + " " + joined(args, " "); }
+
+Report parse_report(const std::string& file, const std::string& text) {
+  Report report{file, {}};
+  const auto where = [&file](int line) { return file + ":" + std::to_string(line) + ": "; };
+  const auto add_text = [&report](const std::string& line) {
+    if (report.parts.empty() || report.parts.back().block) report.parts.push_back({});
+    report.parts.back().text += line;
+  };
+  int open = 0;  // the line of the begin marker of the block being read, 0 outside blocks
+  int number = 0;
+  for (size_t at = 0; at < text.size();) {
+    const size_t newline = text.find('\n', at);
+    const size_t next = newline == std::string::npos ? text.size() : newline + 1;
+    const std::string line = text.substr(at, next - at), marker = trimmed(line);
+    at = next;
+    ++number;
+    if (starts_with(marker, kBeginWord)) {
+      if (open) throw std::invalid_argument(where(number) + "a begin marker inside the block begun at line " + std::to_string(open) + " (blocks do not nest)");
+      if (!starts_with(marker, kBegin) || marker.size() < kBegin.size() + kClose.size() ||
+          marker.compare(marker.size() - kClose.size(), kClose.size(), kClose) != 0)
+        throw std::invalid_argument(where(number) + "a begin marker reads '" + kBegin + " KIND ARG... " + kClose + "'");
+      std::istringstream words(marker.substr(kBegin.size(), marker.size() - kBegin.size() - kClose.size()));
+      ReportPart block;
+      block.block = true;
+      block.line = number;
+      if (!(words >> block.kind)) throw std::invalid_argument(where(number) + "a begin marker without a KIND");
+      if (!renderers().count(block.kind)) {
+        std::vector<std::string> known;
+        for (const auto& k : renderers()) known.push_back(k.first);
+        throw std::invalid_argument(where(number) + "unknown generated block '" + block.kind + "' (known: " + joined(known, ", ") + ")");
+      }
+      for (std::string arg; words >> arg;) block.args.push_back(arg);
+      add_text(line);
+      report.parts.push_back(block);
+      open = number;
+    } else if (starts_with(marker, kEndWord)) {
+      if (marker != kEnd) throw std::invalid_argument(where(number) + "an end marker reads '" + kEnd + "'");
+      if (!open) throw std::invalid_argument(where(number) + "an end marker without a begin marker");
+      open = 0;
+      add_text(line);
+    } else if (open) {
+      report.parts.back().text += line;
+    } else {
+      add_text(line);
+    }
+  }
+  if (open) throw std::invalid_argument(where(open) + "the block '" + report.parts.back().name() + "' begun here has no end marker");
+  return report;
+}
+
+std::string render_block(const std::string& kind, const std::vector<std::string>& args, const ReportSources& sources) {
+  const auto it = renderers().find(kind);
+  if (it == renderers().end()) throw std::invalid_argument("unknown generated block '" + kind + "'");
+  return it->second(args, sources);
+}
+
+std::string render_report(const Report& report, const ReportSources& sources, std::vector<std::string>* stale) {
+  std::string out;
+  for (const auto& part : report.parts) {
+    if (!part.block) {
+      out += part.text;
+      continue;
+    }
+    std::string fresh;
+    try {
+      fresh = render_block(part.kind, part.args, sources);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(report.file + ":" + std::to_string(part.line) + ": " + e.what());
+    }
+    if (stale && fresh != part.text) stale->push_back(part.name());
+    out += fresh;
+  }
+  return out;
+}
+
+std::string read_report_file(const std::string& option, const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) throw std::invalid_argument(option + " " + path + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw std::invalid_argument(option + " " + path + " is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::invalid_argument(option + " " + path + ": cannot be read");
+  return text.str();
+}
+
+std::string stale_line(const std::string& file, const std::string& subject) {
+  return file + ": " + subject + " is not what the stored results give (run make claims)";
+}
+
+}  // namespace micarl
