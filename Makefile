@@ -330,7 +330,7 @@ paper: deps
 .PHONY: check-results provenance print-train-args
 check-results: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
-	@tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
+	@CONFIG_DIR=$(CONFIG_DIR) tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
 
 # A stored run without its provenance file (stored before they existed), or whose provenance names a
 # build with uncommitted changes, is run again in full and compared like check-results; when the
@@ -343,7 +343,7 @@ UNPROVEN_RUNS = $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)
 provenance: $(UNPROVEN_RUNS:%=prove/%)
 	@echo "provenance: every stored run under $(RESULTS)/runs has the provenance of a committed source"
 prove/%: | $(MICARL)
-	@tests/check_results.sh $(MICARL) --write-provenance $*
+	@CONFIG_DIR=$(CONFIG_DIR) tests/check_results.sh $(MICARL) --write-provenance $*
 
 # The trainer's arguments for the stored run RUN=$(RESULTS)/runs/.../seedK.csv (the run rule's own),
 # for tests/check_results.sh.

@@ -39,9 +39,10 @@ first_difference() {
 }
 
 # The command line that made RESULT = DIR/runs/NAME/seedK.csv: the Makefile's run rule's own
-# arguments (make print-train-args), with DIR as the results folder.
+# arguments (make print-train-args, outside the calling make's jobserver), with DIR as the results
+# folder and $CONFIG_DIR (default configs) as the configurations' (the Makefile passes its own).
 command_of() {
-  echo "train $(make -s --no-print-directory print-train-args RESULTS="${1%%/runs/*}" RUN="$1")"
+  echo "train $(MAKEFLAGS= MFLAGS= make -s --no-print-directory print-train-args RESULTS="${1%%/runs/*}" CONFIG_DIR="${CONFIG_DIR:-configs}" RUN="$1")"
 }
 
 # check RESULT [ROWS]: run it again (its first ROWS iterations only, when given) and compare.
