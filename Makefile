@@ -108,7 +108,7 @@ SOURCE_ID = $(shell git rev-parse HEAD 2>/dev/null || echo unknown) \
 .PHONY: FORCE
 $(BUILD)/source-id: FORCE
 	@mkdir -p $(@D)
-	@echo '$(SOURCE_ID)' | cmp -s - $@ || echo '$(SOURCE_ID)' > $@
+	@id='$(SOURCE_ID)'; echo "$$id" | cmp -s - $@ || echo "$$id" > $@
 $(BUILD)/obj/src/io/provenance.o: $(BUILD)/source-id
 $(BUILD)/obj/src/io/provenance.o: private CPPFLAGS += \
   -DMICARL_SOURCE_COMMIT='"$(word 1,$(file <$(BUILD)/source-id))"' \
@@ -198,7 +198,7 @@ runs:
 RUN_PLAN =
 # One plan file per make process (its pid): two makes at once (another RESULTS=, the tests) keep
 # their own progress.
-PLAN_FILE := $(BUILD)/run-plan.$(shell echo $$PPID)
+PLAN_FILE = $(BUILD)/run-plan.$(shell echo $$PPID)
 jobs_now = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
 define planned
 +@$(MAKE) --no-print-directory $(MICARL)
@@ -338,8 +338,9 @@ check-results: deps
 # that `make -j2 provenance` runs two at once.
 # Those without a file first.
 STORED_RUNS   = $(sort $(wildcard $(RESULTS)/runs/*/seed*.csv $(RESULTS)/runs/sweep/*/seed*.csv))
-UNPROVEN_RUNS = $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)),,$r)) \
-  $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)),$(if $(shell grep -l '^source_uncommitted_changes = yes' $(r:.csv=.provenance)),$r)))
+DIRTY_RUNS    = $(patsubst %.provenance,%.csv,$(shell grep -l '^source_uncommitted_changes = yes' /dev/null \
+  $(wildcard $(STORED_RUNS:.csv=.provenance))))
+UNPROVEN_RUNS = $(foreach r,$(STORED_RUNS),$(if $(wildcard $(r:.csv=.provenance)),,$r)) $(filter $(DIRTY_RUNS),$(STORED_RUNS))
 provenance: $(UNPROVEN_RUNS:%=prove/%)
 	@echo "provenance: every stored run under $(RESULTS)/runs has the provenance of a committed source"
 prove/%: | $(MICARL)

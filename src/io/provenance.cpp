@@ -8,8 +8,9 @@
 
 #include "common/cpu_check.hpp"
 
-// Set by the Makefile for this file only (src/io/provenance.o is rebuilt whenever another object
-// is): the source's commit and state, a hash of the source files, the compiler's flags.
+// Set by the Makefile for this file only (src/io/provenance.o is rebuilt whenever build/source-id
+// changes: a commit, an edit): the source's commit and state, a hash of the source files, the
+// compiler's flags.
 #ifndef MICARL_SOURCE_COMMIT
 #define MICARL_SOURCE_COMMIT "unknown"
 #endif

@@ -205,38 +205,29 @@ ClaimCheck evaluate(const CheckRow& row) {
 // ---------------------------------------------------------------------------------------------
 // The authors' own numbers (results/anchors, copied from the project's shared anchors).
 
-// Column `name` of one of the authors' files, or empty if the file or the column is absent (a
-// malformed file is an error naming it, as for our own results).
-std::vector<double> anchor_column(const std::string& path, const std::string& name) {
-  if (!file_exists(path)) return {};
-  const ResultsTable table = read_results(path, ResultsKind::any);
-  if (std::find(table.columns.begin(), table.columns.end(), name) == table.columns.end()) return {};
-  return table.values(name);
-}
-
-double last_rows_mean(const std::vector<double>& v, size_t rows = 10) {
-  double sum = 0;
-  const size_t from = v.size() - std::min(rows, v.size());
-  for (size_t k = from; k < v.size(); ++k) sum += v[k];
-  return v.size() ? sum / static_cast<double>(v.size() - from) : NAN;
+bool has_column(const ResultsTable& table, const std::string& name) {
+  return std::find(table.columns.begin(), table.columns.end(), name) != table.columns.end();
 }
 
 // "the authors' code on this machine: final X [interval] over their N seeds; their repository's
-// figure: Y" for CartPole-v1 n = 10, eta = 0.1, or "" when no anchor is stored.
+// figure: Y" for CartPole-v1 n = 10, eta = 0.1, or "" when no anchor is stored (a file without
+// the column is left out).
 std::string cartpole_anchor(const ClaimInputs& in, const std::string& column, const std::string& figure_column) {
   std::vector<double> finals;
-  for (int seed = 1; seed <= 10; ++seed) {
-    const auto v = anchor_column(in.anchors_dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv", column);
-    if (!v.empty()) finals.push_back(last_rows_mean(v));
-  }
+  for (const auto& run : authors_cartpole_runs(in.anchors_dir))
+    if (has_column(run, column)) finals.push_back(final_value(run, column));
   std::string text;
   if (finals.size() >= 2) {
     const SeedSummary s = summarize_seeds(finals);
     text = "the authors' code run on this machine: " + fmt(s.mean) + " " + fmt(s.mean_interval) + " over their " +
            std::to_string(finals.size()) + " seeds";
   }
-  const auto figure = anchor_column(in.anchors_dir + "/authors-repository-figures/CartPole-v1.csv", figure_column);
-  if (!figure.empty()) text += (text.empty() ? "" : "; ") + std::string("their repository's figure: ") + fmt(last_rows_mean(figure));
+  const std::string figure_path = in.anchors_dir + "/authors-repository-figures/CartPole-v1.csv";
+  if (file_exists(figure_path)) {
+    const ResultsTable figure = read_results(figure_path, ResultsKind::any);
+    if (has_column(figure, figure_column))
+      text += (text.empty() ? "" : "; ") + std::string("their repository's figure: ") + fmt(final_value(figure, figure_column));
+  }
   return text;
 }
 
@@ -260,9 +251,22 @@ const Quantity kLikeForLike{"eval_reward", " (like for like: the evaluation rewa
 
 }  // namespace
 
+std::string anchors_dir_of(const ClaimInputs& inputs) {
+  return inputs.anchors_dir.empty() ? inputs.results_dir + "/anchors" : inputs.anchors_dir;
+}
+
+std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir) {
+  std::vector<ResultsTable> runs;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const std::string path = anchors_dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv";
+    if (file_exists(path)) runs.push_back(read_results(path, ResultsKind::any));
+  }
+  return runs;
+}
+
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
   ClaimInputs in = given;
-  if (in.anchors_dir.empty()) in.anchors_dir = in.results_dir + "/anchors";
+  in.anchors_dir = anchors_dir_of(given);
   std::vector<ClaimCheck> out;
   auto curves = [&](const std::string& config) { return load(in.results_dir, config, in.seeds); };
   auto add = [&](std::string claim, std::string what, std::string criterion, Criterion accepts,
@@ -673,7 +677,7 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
 // Two of the report's blocks for paper/article.tex too: \costtable (the wall time of the stored
 // runs) and \anchortable (the authors' numbers beside ours; empty when none is stored).
 std::string report_latex(const ReportSources& sources) {
-  const std::string anchors = sources.inputs.anchors_dir.empty() ? sources.inputs.results_dir + "/anchors" : sources.inputs.anchors_dir;
+  const std::string anchors = anchors_dir_of(sources.inputs);
   return "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
          "\\newcommand{\\anchortable}{%\n" +
          (std::filesystem::is_directory(anchors + "/authors-code") ? markdown_table_latex(render_block("anchors", {}, sources)) : "") +

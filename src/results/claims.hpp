@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "results/results_table.hpp"
+
 namespace micarl {
 
 struct ClaimCheck {
@@ -38,6 +40,13 @@ struct ClaimInputs {
   std::vector<int> seeds = {1, 2, 3, 4, 5};
   std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
 };
+
+// Where the authors' numbers are: inputs.anchors_dir, or RESULTS/anchors when none is given.
+std::string anchors_dir_of(const ClaimInputs& inputs);
+// The authors' code run on this machine (CartPole-v1, n = 10, eta = 0.1): each of their seeds
+// stored as ANCHORS/authors-code/authors-cartpole-n10-eta0.1-seedK.csv (K = 1..10), in seed
+// order; a malformed file is a ResultsFileError naming it.
+std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir);
 
 // The grid of `make sweep` (Sec. 5, claim C5): seed 1 of every n, eta and E (epochs) per environment,
 // stored as RESULTS/runs/sweep_config(...)/seed1.csv.

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -76,6 +77,38 @@ std::string runs_word(int n) { return std::to_string(n) + (n == 1 ? " run" : " r
 
 bool stored(const std::string& path) { return std::filesystem::is_regular_file(path); }
 
+// RESULTS/runs/CONFIG/seedK with EXT (".csv": the run, ".provenance": its provenance).
+std::string run_path(const ReportSources& s, const std::string& config, int seed, const std::string& ext) {
+  return s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ext;
+}
+
+// Each of the seeds of CONFIG (ReportSources' seeds, in order): its run, read once, or nothing
+// when it is not stored (a malformed stored file is an error).
+using StoredSeeds = std::vector<std::optional<ResultsTable>>;
+StoredSeeds stored_seeds(const ReportSources& s, const std::string& config) {
+  StoredSeeds seeds;
+  for (int seed : s.inputs.seeds) {
+    const std::string path = run_path(s, config, seed, ".csv");
+    seeds.push_back(stored(path) ? std::optional<ResultsTable>(read_results(path)) : std::nullopt);
+  }
+  return seeds;
+}
+
+// The final value of COLUMN in each stored seed.
+std::vector<double> finals_of(const StoredSeeds& seeds, const std::string& column) {
+  std::vector<double> finals;
+  for (const auto& run : seeds)
+    if (run) finals.push_back(final_value(*run, column));
+  return finals;
+}
+
+// The final reward of each seed, "–" for one not stored.
+std::string per_seed_rewards(const StoredSeeds& seeds) {
+  std::vector<std::string> cells;
+  for (const auto& run : seeds) cells.push_back(run ? number(final_value(*run, "reward")) : kMissing);
+  return joined(cells, ", ");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The kinds.
 
@@ -110,29 +143,16 @@ std::string final_values_block(const Args& args, const ReportSources& s) {
   std::string md = header({"configuration", "seeds", "final reward: mean ± std", "per seed", "final evaluation reward",
                            "final loss", "final entropy", "final KL"});
   for (const auto& config : args) {
-    std::vector<ResultsTable> runs;
-    std::vector<std::string> per_seed;
-    for (int seed : seeds) {
-      const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
-      if (!stored(path)) {
-        per_seed.push_back(kMissing);
-        continue;
-      }
-      runs.push_back(read_results(path));  // a malformed stored file is an error
-      per_seed.push_back(number(final_value(runs.back(), "reward")));
-    }
+    const StoredSeeds runs = stored_seeds(s, config);
+    const size_t found = static_cast<size_t>(std::count_if(runs.begin(), runs.end(), [](const auto& run) { return run.has_value(); }));
     std::vector<std::string> cells = {"`" + config + "`"};
-    if (runs.empty()) {
+    if (found == 0) {
       cells.resize(8, "not run");
     } else {
-      const auto finals = [&runs](const std::string& column) {
-        std::vector<double> v;
-        for (const auto& run : runs) v.push_back(final_value(run, column));
-        return mean_std(v);
-      };
-      cells.push_back(runs.size() == seeds.size() ? std::to_string(seeds.size())
-                                                  : std::to_string(runs.size()) + " of " + std::to_string(seeds.size()));
-      cells.insert(cells.end(), {finals("reward"), joined(per_seed, ", "), finals("eval_reward"), finals("loss"),
+      const auto finals = [&runs](const std::string& column) { return mean_std(finals_of(runs, column)); };
+      cells.push_back(found == seeds.size() ? std::to_string(seeds.size())
+                                            : std::to_string(found) + " of " + std::to_string(seeds.size()));
+      cells.insert(cells.end(), {finals("reward"), per_seed_rewards(runs), finals("eval_reward"), finals("loss"),
                                  finals("entropy"), finals("kl")});
     }
     md += row(cells);
@@ -156,7 +176,7 @@ std::string sweep_block(const Args& args, const ReportSources& s) {
     std::vector<std::string> cells = {eta};
     for (int n : kSweepN)
       for (int e : kSweepEpochs) {
-        const std::string path = s.inputs.results_dir + "/runs/" + sweep_config(env, n, eta, e) + "/seed1.csv";
+        const std::string path = run_path(s, sweep_config(env, n, eta, e), 1, ".csv");
         ++settings;
         if (!stored(path)) {
           cells.push_back(kMissing);
@@ -179,8 +199,11 @@ std::string run_class(const std::string& config) {
   return config;
 }
 
-// A provenance file's wall_seconds.
-double wall_seconds(const std::string& text, const std::string& path) {
+// The wall_seconds of a provenance file read from PATH, or nothing when it gives none.
+std::optional<double> wall_seconds(const std::map<std::string, std::string>& provenance, const std::string& path) {
+  const auto wall = provenance.find("wall_seconds");
+  if (wall == provenance.end()) return std::nullopt;
+  const std::string& text = wall->second;
   char* end = nullptr;
   const double x = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !std::isfinite(x) || x < 0)
@@ -201,10 +224,8 @@ std::vector<std::string> time_cells(std::vector<double> seconds) {
 std::vector<double> stored_wall_times(const ReportSources& s, const std::string& config) {
   std::vector<double> seconds;
   for (int seed : s.inputs.seeds) {
-    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance";
-    const auto provenance = read_provenance(path);
-    const auto wall = provenance.find("wall_seconds");
-    if (wall != provenance.end()) seconds.push_back(wall_seconds(wall->second, path));
+    const std::string path = run_path(s, config, seed, ".provenance");
+    if (const auto wall = wall_seconds(read_provenance(path), path)) seconds.push_back(*wall);
   }
   return seconds;
 }
@@ -225,9 +246,9 @@ std::string cost_block(const Args& args, const ReportSources& s) {
       ++c.stored;
       const std::string path = provenance_path(file.second);
       const auto provenance = read_provenance(path);
-      const auto wall = provenance.find("wall_seconds");
-      if (wall == provenance.end()) continue;
-      c.seconds.push_back(wall_seconds(wall->second, path));
+      const auto wall = wall_seconds(provenance, path);
+      if (!wall) continue;
+      c.seconds.push_back(*wall);
       const auto cpu = provenance.find("cpu");
       if (cpu != provenance.end()) ++cpus[cpu->second];
       const auto again = provenance.find("resumed_from_checkpoint");
@@ -259,22 +280,12 @@ std::string ablations_block(const Args& args, const ReportSources& s) {
   return ablations_markdown(s.ablations);
 }
 
-// The final value of COLUMN in each stored seed of CONFIG (none: empty).
-std::vector<double> stored_finals(const ReportSources& s, const std::string& config, const std::string& column) {
-  std::vector<double> finals;
-  for (int seed : s.inputs.seeds) {
-    const std::string path = s.inputs.results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv";
-    if (stored(path)) finals.push_back(final_value(read_results(path), column));
-  }
-  return finals;
-}
-
 // anchors: the authors' own numbers beside ours. Their code run on this machine (CartPole-v1,
 // n = 10, eta = 0.1, each of their seeds), and the curves of their repository's figures (the
 // final value of each algorithm's curve), against the same configurations here.
 std::string anchors_block(const Args& args, const ReportSources& s) {
   takes_no_arguments("anchors", args);
-  const std::string dir = s.inputs.anchors_dir.empty() ? s.inputs.results_dir + "/anchors" : s.inputs.anchors_dir;
+  const std::string dir = anchors_dir_of(s.inputs);
   const auto best = [&s](const std::string& env) {
     const auto it = s.inputs.best.find(env);
     if (it == s.inputs.best.end()) throw std::invalid_argument("anchors: no --best setting for " + env);
@@ -286,10 +297,7 @@ std::string anchors_block(const Args& args, const ReportSources& s) {
                            "final entropy", "final KL (ours: summed over actions)", "wall time per run: median (min–max)"});
   std::vector<double> reward, loss, entropy, kl, seconds;
   std::vector<std::string> per_seed;
-  for (int seed = 1; seed <= 10; ++seed) {
-    const std::string path = dir + "/authors-code/authors-cartpole-n10-eta0.1-seed" + std::to_string(seed) + ".csv";
-    if (!stored(path)) continue;
-    const ResultsTable run = read_results(path, ResultsKind::any);
+  for (const ResultsTable& run : authors_cartpole_runs(dir)) {
     reward.push_back(final_value(run, "reward"));
     per_seed.push_back(number(reward.back()));
     loss.push_back(final_value(run, "loss"));
@@ -303,12 +311,13 @@ std::string anchors_block(const Args& args, const ReportSources& s) {
   md += row({"the authors' code, run on this machine", std::to_string(reward.size()), mean_std(reward), joined(per_seed, ", "),
              mean_std(loss), mean_std(entropy), mean_std(kl), time_cells(seconds)[0]});
   const std::string ours = best("CartPole-v1");
-  const auto ours_reward = stored_finals(s, ours, "reward");
+  const StoredSeeds ours_runs = stored_seeds(s, ours);
+  const auto ours_reward = finals_of(ours_runs, "reward");
   std::vector<std::string> ours_seeds;
   for (double x : ours_reward) ours_seeds.push_back(number(x));
   md += row({"this package, `" + ours + "`", std::to_string(ours_reward.size()), mean_std(ours_reward), joined(ours_seeds, ", "),
-             mean_std(stored_finals(s, ours, "loss")), mean_std(stored_finals(s, ours, "entropy")),
-             mean_std(stored_finals(s, ours, "kl")), time_cells(stored_wall_times(s, ours))[0]});
+             mean_std(finals_of(ours_runs, "loss")), mean_std(finals_of(ours_runs, "entropy")),
+             mean_std(finals_of(ours_runs, "kl")), time_cells(stored_wall_times(s, ours))[0]});
   // Their repository's figures: what each curve ends at (the last 10 of its 100 points), against
   // the curve the paper plots here (MicaRL's training reward, the baselines' evaluation reward).
   md += "\n" + header({"the authors' repository figure, final reward", "MicaRL: figure", "MicaRL: here", "DQN: figure",
@@ -322,7 +331,7 @@ std::string anchors_block(const Args& args, const ReportSources& s) {
                                                {"DQN", "dqn-" + env, "eval_reward"},
                                                {"A2C", "a2c-" + env, "eval_reward"}}) {
       cells.push_back(number(final_value(figure, "reward_" + algo)));
-      cells.push_back(mean_std(stored_finals(s, config, column)));
+      cells.push_back(mean_std(finals_of(stored_seeds(s, config), column)));
     }
     md += row(cells);
   }
