@@ -87,6 +87,45 @@ TEST_CASE("claim C3: a flat -200 MicaRL with uniform policy holds; a learning DQ
   fs::remove_all(root);
 }
 
+TEST_CASE("claim C5 over a complete grid: eta against n per environment, and E = 128 against E = 64") {
+  const std::string root = "build/test_claims_grid";
+  // Seed 1 of each of the 120 settings, a flat curve at final(env, n, eta, E).
+  auto write_grid = [&](auto&& final_reward) {
+    fs::remove_all(root);
+    for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"})
+      for (int n : kSweepN)
+        for (std::size_t i = 0; i < kSweepEta.size(); ++i)
+          for (int e : kSweepEpochs) {
+            const double r = final_reward(env, n, static_cast<int>(i), e);
+            write_runs(root, sweep_config(env, n, kSweepEta[i], e), [r](int, int) { return r; }, 1e-3, 0.65, 1e-4, 1);
+          }
+  };
+  // eta moves the reward by 100 per step of the grid, n by at most 40, and E by 2%; except on
+  // MountainCar, where only n moves it.
+  write_grid([](const std::string& env, int n, int eta, int e) {
+    const double r = env == "MountainCar-v0" ? -200.0 + n : 100.0 + 100.0 * eta + n;
+    return e == 128 ? 1.02 * r : r;
+  });
+  auto checks = evaluate_claims(inputs(root));
+  const ClaimCheck& eta_vs_n = find(checks, "more sensitive to eta than to n");
+  CHECK(eta_vs_n.verdict == "holds (estimate only: one seed per setting)");
+  // Range across eta: 400 at each n; range across n: 50 - 10 = 40 at each eta.
+  CHECK(eta_vs_n.measured.find("CartPole-v1: eta 400 vs n 40; ") != std::string::npos);
+  CHECK(eta_vs_n.measured.find("MountainCar-v0: eta 0 vs n 40; ") != std::string::npos);
+  CHECK(eta_vs_n.measured.find("3 of 4 environments") != std::string::npos);
+  const ClaimCheck& epochs = find(checks, "E = 64 and E = 128 give similar results");
+  CHECK(epochs.verdict == "holds");
+  CHECK(epochs.measured.find("median relative difference 0.02, 95% interval over the 60 settings") != std::string::npos);
+
+  // n moves the reward more than eta everywhere, and E = 128 doubles it.
+  write_grid([](const std::string&, int n, int eta, int e) { return (10.0 * n + eta) * (e == 128 ? 2 : 1); });
+  checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "more sensitive to eta than to n").verdict == "does not hold (estimate only: one seed per setting)");
+  CHECK(find(checks, "more sensitive to eta than to n").measured.find("0 of 4 environments") != std::string::npos);
+  CHECK(find(checks, "E = 64 and E = 128 give similar results").verdict == "does not hold");
+  fs::remove_all(root);
+}
+
 TEST_CASE("a check on some of the seeds only is marked provisional, with how many it rests on") {
   const std::string root = "build/test_claims_c";
   fs::remove_all(root);
