@@ -127,6 +127,11 @@ TEST_CASE("a diverging micarl run stops with a message and exit 3; a stored resu
   std::remove(out.c_str());
 }
 
+TEST_CASE("micarl's progress lines name the setting, so that runs side by side can be told apart") {
+  REQUIRE(micarl_train("--algo micarl --env CartPole-v1 --n 3 --eta 0.5 --samples 400 --epochs 2 --iterations 2 --seed 7") == 0);
+  CHECK(read_text("build/test_micarl_cli.err").rfind("[micarl CartPole-v1 n3 eta0.5 E2 seed 7] 1/2 steps 400 ", 0) == 0);
+}
+
 TEST_CASE("micarl train --help lists every option with its default") {
   REQUIRE(micarl_train("--help", "build/test_mc_help.txt") == 0);
   const std::string help = read_text("build/test_mc_help.txt");

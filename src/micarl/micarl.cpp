@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "io/checkpoint.hpp"
@@ -396,7 +397,10 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
   // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.
   const double obs = agent.network().input_size(), n = s.block_size;
-  RunLog log(spec.out, "micarl " + spec.env_id + " seed " + std::to_string(spec.seed), s.iterations, spec.quiet,
+  // The progress lines name the setting: two grid runs side by side differ only in n, eta or E.
+  char setting[96];
+  std::snprintf(setting, sizeof setting, " n%d eta%g E%d seed ", s.block_size, s.eta, s.epochs);
+  RunLog log(spec.out, "micarl " + spec.env_id + setting + std::to_string(spec.seed), s.iterations, spec.quiet,
              [=](long i) { return obs + n * static_cast<double>(i); });
   // A checkpoint of this command: resume after its last iteration (src/io/checkpoint.hpp).
   const RunCheckpoint checkpoint(spec.out, spec.settings, spec.restart_stale_checkpoint);
