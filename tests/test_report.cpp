@@ -140,10 +140,10 @@ TEST_CASE("summary and verdicts: the counts of results/claims.md and the rows of
   const ClaimInputs in = inputs();
   const auto checks = evaluate_claims(in);
   CHECK(rendered("summary", {}) == verdict_summary(checks) + ".\n");
-  std::string rows = "| claim | statement | measured | verdict |\n|---|---|---|---|\n";
+  std::string rows = "| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
   int shown = 0;
   for (const auto& c : checks)
-    if (c.claim == "C1" || c.claim == "C5") rows += "| " + c.claim + " | " + c.what + " | " + c.measured + " | **" + c.verdict + "** |\n", ++shown;
+    if (c.claim == "C1" || c.claim == "C5") rows += "| " + c.claim + " | " + c.what + " | " + c.criterion + " | " + c.measured + " | **" + c.verdict + "** |\n", ++shown;
   CHECK(shown > 2);
   CHECK(rendered("verdicts", {"C5", "C1"}) == rows);  // in the checks' order
   CHECK_THROWS_WITH_AS(rendered("verdicts", {"C1", "C9"}), "verdicts: no check of claim 'C9'", std::invalid_argument);

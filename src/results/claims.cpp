@@ -308,7 +308,7 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
              const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
              return first == r.end() ? -INFINITY : *std::min_element(first, r.end());
            },
-           "lowest after the first row >= 475");
+           "lowest once at 475 or more:");
     }
     add("C1", "CartPole: MicaRL's Bellman residual falls to about 1e-3", "final loss <= 1e-2 (within a factor 10 of 1e-3)",
          at_most(1e-2), {&m}, [=](const SeedDraw& d) { return mean_final(m, "loss")(d[0]); }, "final loss", nullptr,

@@ -124,15 +124,17 @@ std::string summary_block(const Args& args, const ReportSources& s) {
   return verdict_summary(s.checks) + ".\n";
 }
 
-// verdicts C1 C3 ...: the checks of those claims, in the report's order.
+// verdicts C1 C3 ...: the checks of those claims, in the report's order, each with its criterion
+// (a verdict cannot be read without it: "lowest 471.9" holds against "never below 450").
 std::string verdicts_block(const Args& args, const ReportSources& s) {
   if (args.empty()) throw std::invalid_argument("verdicts takes the claims to show (verdicts C1 C3 ...)");
   for (const auto& claim : args)
     if (std::none_of(s.checks.begin(), s.checks.end(), [&](const ClaimCheck& c) { return c.claim == claim; }))
       throw std::invalid_argument("verdicts: no check of claim '" + claim + "'");
-  std::string md = header({"claim", "statement", "measured", "verdict"});
+  std::string md = header({"claim", "statement", "criterion", "measured", "verdict"});
   for (const auto& c : s.checks)
-    if (std::find(args.begin(), args.end(), c.claim) != args.end()) md += row({c.claim, c.what, c.measured, "**" + c.verdict + "**"});
+    if (std::find(args.begin(), args.end(), c.claim) != args.end())
+      md += row({c.claim, c.what, c.criterion, c.measured, "**" + c.verdict + "**"});
   return md;
 }
 
