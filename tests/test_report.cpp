@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "cli_helpers.hpp"
+#include "results/latex.hpp"
 #include "results/report.hpp"
 #include "io/run_log.hpp"
 
@@ -229,6 +230,27 @@ TEST_CASE("claims --report rewrites the blocks in place; --check-report then say
   CHECK(micarl::testing::read_text(out) == "an old report\n");
   CHECK(micarl::testing::run_shell(claims + " --check-report " + dir + "/missing.md >/dev/null 2>" + dir + "/err") == 2);
   CHECK(micarl::testing::read_text(dir + "/err").find("--check-report " + dir + "/missing.md: No such file or directory") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("claims --latex: the article's tables, the report's cost, anchors and sweep blocks among them") {
+  const std::string results = fixture(), dir = "build/test_report_latex";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string tex = dir + "/claims.tex";
+  REQUIRE(micarl::testing::run_shell("build/micarl claims --results " + results + " " + kBest + " --latex " + tex +
+                                     " >/dev/null 2>" + dir + "/err") == 0);
+  const std::string written = micarl::testing::read_text(tex);
+  for (const char* table : {"claimtable", "ablationtable", "costtable", "anchortable", "sweeptable"}) {
+    CAPTURE(table);
+    CHECK(written.find("\\newcommand{\\" + std::string(table) + "}") != std::string::npos);
+  }
+  // The sweep table: each environment's grid as in the report, its two stored settings in CartPole's.
+  const std::string sweep = written.substr(written.find("\\newcommand{\\sweeptable}"));
+  CHECK(sweep.find(markdown_table_latex(rendered("sweep", {"CartPole-v1"}))) != std::string::npos);
+  CHECK(sweep.find(markdown_table_latex(rendered("sweep", {"MountainCar-v0"}))) != std::string::npos);
+  CHECK(sweep.find("0.1 & 500 & ") != std::string::npos);
+  CHECK(sweep.find("2 of 30 settings stored.") != std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -674,14 +674,19 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
     if (!std::regex_match(a, ablation)) throw std::invalid_argument("--ablation takes CONFIG:SUFFIX (got '" + printable(a) + "')");
 }
 
-// Two of the report's blocks for paper/article.tex too: \costtable (the wall time of the stored
-// runs) and \anchortable (the authors' numbers beside ours; empty when none is stored).
+// Some of the report's blocks for paper/article.tex too: \costtable (the wall time of the stored
+// runs), \anchortable (the authors' numbers beside ours; empty when none is stored) and
+// \sweeptable (the grid, one table per environment).
 std::string report_latex(const ReportSources& sources) {
   const std::string anchors = anchors_dir_of(sources.inputs);
+  std::string sweep;
+  for (const auto& env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"})
+    sweep += "\\par\\medskip\\noindent\\textbf{" + std::string(env) + "}\\par\n" +
+             markdown_table_latex(render_block("sweep", {env}, sources));
   return "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
          "\\newcommand{\\anchortable}{%\n" +
          (std::filesystem::is_directory(anchors + "/authors-code") ? markdown_table_latex(render_block("anchors", {}, sources)) : "") +
-         "}\n";
+         "}\n" + "\\newcommand{\\sweeptable}{%\n" + sweep + "}\n";
 }
 
 }  // namespace
