@@ -233,6 +233,39 @@ TEST_CASE("claims --report rewrites the blocks in place; --check-report then say
   fs::remove_all(dir);
 }
 
+TEST_CASE("sweep: once its 15 settings at E = 64 are stored, where the paper's setting stands among them") {
+  const std::string root = "build/test_report_sweep";
+  fs::remove_all(root);
+  // Pendulum at E = 64: final reward 10 n + eta's index; the paper's n50-eta0.1 (index 1) gives 501.
+  auto write_grid = [&](double paper_setting) {
+    for (int n : kSweepN)
+      for (std::size_t i = 0; i < kSweepEta.size(); ++i) {
+        const std::string dir = root + "/runs/" + sweep_config("Pendulum-v1", n, kSweepEta[i], 64);
+        fs::create_directories(dir);
+        const double reward = n == 50 && i == 1 ? paper_setting : 10.0 * n + static_cast<double>(i);
+        std::ofstream f(dir + "/seed1.csv");
+        f << RunLog::header() << "\n";
+        for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << "," << reward << ",0,1,0.5,0.1,10,1.0\n";
+      }
+  };
+  ClaimInputs in;
+  in.results_dir = root;
+  in.best = {{"Pendulum-v1", "n50-eta0.1"}};
+  const std::vector<ClaimCheck> checks;
+  const std::vector<AblationCheck> ablations;
+  const auto sweep = [&] { return render_block("sweep", {"Pendulum-v1"}, {checks, ablations, in}); };
+  write_grid(501);
+  CHECK(sweep().find("\n15 of 30 settings stored. At E = 64 the paper's setting (n50-eta0.1) gives 501; 3 of the other 14 "
+                     "give more (the most: 504).\n") != std::string::npos);
+  write_grid(600);
+  CHECK(sweep().find("\n15 of 30 settings stored. At E = 64 the paper's setting (n50-eta0.1) gives 600; none of the other "
+                     "14 gives more.\n") != std::string::npos);
+  // One of the 15 missing: no reading.
+  fs::remove_all(root + "/runs/" + sweep_config("Pendulum-v1", 10, "5", 64));
+  CHECK(sweep().find("\n14 of 30 settings stored.\n") != std::string::npos);
+  fs::remove_all(root);
+}
+
 TEST_CASE("claims --latex: the article's tables, the report's cost, anchors and sweep blocks among them") {
   const std::string results = fixture(), dir = "build/test_report_latex";
   fs::remove_all(dir);

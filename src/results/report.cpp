@@ -174,6 +174,7 @@ std::string sweep_block(const Args& args, const ReportSources& s) {
     for (int e : kSweepEpochs) columns.push_back("n = " + std::to_string(n) + ", E = " + std::to_string(e));
   std::string md = header(columns);
   int found = 0, settings = 0;
+  std::map<std::string, double> at_64;  // "nN-etaX" -> final reward, the settings at E = 64
   for (const auto& eta : kSweepEta) {
     std::vector<std::string> cells = {eta};
     for (int n : kSweepN)
@@ -185,11 +186,27 @@ std::string sweep_block(const Args& args, const ReportSources& s) {
           continue;
         }
         ++found;
-        cells.push_back(number(final_value(read_results(path), "reward")));
+        const double reward = final_value(read_results(path), "reward");
+        if (e == 64) at_64["n" + std::to_string(n) + "-eta" + eta] = reward;
+        cells.push_back(number(reward));
       }
     md += row(cells);
   }
-  return md + "\n" + std::to_string(found) + " of " + std::to_string(settings) + " settings stored.\n";
+  md += "\n" + std::to_string(found) + " of " + std::to_string(settings) + " settings stored.";
+  // Where the paper's setting stands among the grid's at E = 64 (one seed each: a reading, not a check).
+  const auto paper = s.inputs.best.find(env);
+  const std::size_t at_64_total = kSweepN.size() * kSweepEta.size();
+  if (paper != s.inputs.best.end() && at_64.size() == at_64_total && at_64.count(paper->second)) {
+    const double mine = at_64.at(paper->second);
+    int higher = 0;
+    double most = mine;
+    for (const auto& [setting, reward] : at_64) higher += reward > mine, most = std::max(most, reward);
+    md += " At E = 64 the paper's setting (" + paper->second + ") gives " + number(mine) + "; " +
+          (higher == 0 ? "none of the other " + std::to_string(at_64_total - 1) + " gives more."
+                       : std::to_string(higher) + " of the other " + std::to_string(at_64_total - 1) +
+                             (higher == 1 ? " gives" : " give") + " more (the most: " + number(most) + ").");
+  }
+  return md + "\n";
 }
 
 // The class of runs a configuration's folder belongs to: its name, except in the sweep, whose
