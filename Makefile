@@ -202,7 +202,8 @@ PLAN_FILE = $(BUILD)/run-plan.$(shell echo $$PPID)
 jobs_now = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
 define planned
 +@$(MAKE) --no-print-directory $(MICARL)
-@set -o pipefail; { $(foreach r,$(filter-out $(wildcard $(2)),$(2)),s=$$($(MICARL) train --estimate-seconds \
+@set -o pipefail; { $(foreach r,$(filter-out $(wildcard $(2)),$(2)),s=$$($(if $(filter sweep/%,$(call run_name,$r)),\
+  scripts/copy-same-run --check $(call copy_args,$r) && echo 0 copy ||) $(MICARL) train --estimate-seconds \
   $(call train_args,$r)) && echo "$r $$s" &&) true; } | scripts/run-plan start $(PLAN_FILE) "$(1)" $(words $(2)) $(jobs_now)
 +@$(MAKE) --no-print-directory RUN_PLAN=$(PLAN_FILE) $(2)
 @rm -f $(PLAN_FILE)
@@ -244,11 +245,17 @@ sweep_args = --config $(CONFIG_DIR)/sweep.ini --env $(call sweep_word,2,$(1))-$(
   --epochs $(patsubst E%,%,$(call sweep_word,6,$(1)))
 train_args = $(strip $(if $(filter sweep/%,$(call run_name,$(1))),$(call sweep_args,$(notdir $(call run_name,$(1)))),\
   --config $(CONFIG_DIR)/$(call run_name,$(1)).ini) --seed $(patsubst seed%.csv,%,$(notdir $(1))))
+# A grid run's twin: the paper's run of the same n and eta, seed 1 (sweep/micarl-ENV-nN-etaX-EE
+# -> micarl-ENV-nN-etaX). Where both commands have the same effective settings (E = 64 at the
+# paper's eta), scripts/copy-same-run copies the stored twin instead of training it again.
+sweep_twin = $(RESULTS)/runs/$(subst -$(call sweep_word,6,$(notdir $(call run_name,$(1)))),,$(notdir $(call run_name,$(1))))/$(notdir $(1))
+copy_args  = $(MICARL) $(1) "$(call train_args,$(1))" $(call sweep_twin,$(1)) "$(call train_args,$(call sweep_twin,$(1)))"
 
 $(RESULTS)/runs/%.csv: | $(MICARL)
 	@mkdir -p $(@D)
 	@$(if $(filter sweep/%,$(*D)),,test -f $(CONFIG_DIR)/$(*D).ini || { echo "no configuration $(CONFIG_DIR)/$(*D).ini"; exit 2; })
-	$(MICARL) train --stop-with-parent --restart-stale-checkpoint $(call train_args,$@) --out $@
+	$(if $(filter sweep/%,$(*D)),scripts/copy-same-run $(call copy_args,$@) ||) \
+	  $(MICARL) train --stop-with-parent --restart-stale-checkpoint $(call train_args,$@) --out $@
 	@$(if $(RUN_PLAN),scripts/run-plan progress $(RUN_PLAN))
 
 # Mean and standard deviation over the five seeds of a configuration.

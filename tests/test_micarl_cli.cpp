@@ -132,6 +132,24 @@ TEST_CASE("micarl's progress lines name the setting, so that runs side by side c
   CHECK(read_text("build/test_micarl_cli.err").rfind("[micarl CartPole-v1 n3 eta0.5 E2 seed 7] 1/2 steps 400 ", 0) == 0);
 }
 
+TEST_CASE("--print-settings: the same lines for the paper's run and the grid's command of the same settings, others differ") {
+  const std::string out = "build/test_mc_settings.out", err = "build/test_micarl_cli.err";
+  const auto settings = [&](const std::string& args) {
+    REQUIRE(run_trainer(args + " --print-settings", out, err) == 0);
+    return read_text(out);
+  };
+  const std::string paper = settings("--config configs/micarl-Acrobot-v1-n50-eta1.ini --seed 1");
+  const std::string grid = "--config configs/sweep.ini --env Acrobot-v1 --n 50 --eta 1";
+  CHECK(paper.rfind("seed=1\n", 0) == 0);
+  CHECK(paper.find("\nepochs=64\n") != std::string::npos);
+  CHECK(paper.find("\nenvs=16\n") != std::string::npos);
+  CHECK(settings(grid + " --epochs 64 --seed 1 --out build/test_mc_never.csv --quiet") == paper);  // --out, --quiet do not count
+  CHECK(settings(grid + " --epochs 128 --seed 1") != paper);
+  CHECK(settings(grid + " --epochs 64 --seed 1 --eval-episodes 5") != paper);
+  CHECK(settings(grid + " --epochs 64 --seed 2") != paper);
+  CHECK_FALSE(std::ifstream("build/test_mc_never.csv").good());  // nothing trained, nothing written
+}
+
 TEST_CASE("micarl train --help lists every option with its default") {
   REQUIRE(micarl_train("--help", "build/test_mc_help.txt") == 0);
   const std::string help = read_text("build/test_mc_help.txt");

@@ -53,6 +53,8 @@ const std::string& fixture() {
     write_provenance(micarl, 5, "cpu = Test CPU C\n");  // no wall time: stored without provenance
     write_provenance(dqn, 1, "cpu = Test CPU B\nwall_seconds = 7200\nresumed_from_checkpoint = no\n");
     write_provenance(dqn, 2, "cpu = Test CPU B\nwall_seconds = 3600.0\nresumed_from_checkpoint = yes\n");
+    write_provenance("sweep/micarl-CartPole-v1-n10-eta0.1-E64", 1,
+                     "cpu = Test CPU A\nwall_seconds = 30\ncopied_from = " + kRoot + "/runs/" + micarl + "/seed1.csv\n");
     // The authors' numbers: two seeds of their code (CR LF, as theirs), their repository's CartPole figure.
     fs::create_directories(kRoot + "/anchors/authors-code");
     fs::create_directories(kRoot + "/anchors/authors-repository-figures");
@@ -122,9 +124,9 @@ TEST_CASE("sweep: seed 1's final reward over eta by (n, E), '–' where not stor
   CHECK_THROWS_WITH_AS(rendered("sweep", {"Nope-v0"}), "sweep: unknown environment 'Nope-v0'", std::invalid_argument);
 }
 
-TEST_CASE("cost: per class of runs, median (min–max) and total wall time from the provenance files, the CPUs and the resumed runs") {
+TEST_CASE("cost: per class of runs, median (min–max) and total wall time from the provenance files, the CPUs, the resumed runs and the copies") {
   CHECK(rendered("cost", {}) ==
-        "| runs of | stored | with provenance | wall time per run: median (min–max) | total |\n"
+        "| runs of | stored | timed | wall time per run: median (min–max) | total |\n"
         "|---|---|---|---|---|\n"
         "| `dqn-CartPole-v1` | 3 | 2 | 90.0 min (60.0 min–2.0 h) | 3.0 h |\n"
         "| `micarl-CartPole-v1-n10-eta0.1` | 5 | 4 | 33 s (30 s–3.5 min) | 5.1 min |\n"
@@ -133,7 +135,8 @@ TEST_CASE("cost: per class of runs, median (min–max) and total wall time from 
         "| **all** | 10 | 6 | 2.0 min (30 s–2.0 h) | 3.1 h |\n"
         "\n"
         "CPUs: Test CPU A (4 runs), Test CPU B (2 runs). 1 run resumed from a checkpoint: the wall time of each counts "
-        "its work before and after the checkpoint, not the work lost after it.\n");
+        "its work before and after the checkpoint, not the work lost after it. 1 run of the grid is a copy of the paper's "
+        "run with the same settings (its provenance says which): no time, not timed.\n");
   CHECK_THROWS_WITH_AS(rendered("cost", {"x"}), "cost takes no arguments (got 'x')", std::invalid_argument);
 }
 

@@ -36,7 +36,8 @@ namespace {
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 3;
 
-po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed, bool& estimate) {
+po::options_description common_options(RunSpec& spec, std::string& config, std::string& seed, bool& estimate,
+                                       bool& print_settings) {
   po::options_description common("Every algorithm");
   std::string algos, envs;
   for (const auto& a : algorithms()) algos += (algos.empty() ? "" : "|") + a.name;
@@ -58,6 +59,10 @@ po::options_description common_options(RunSpec& spec, std::string& config, std::
       ("estimate-seconds", po::bool_switch(&estimate),
        "print the run's estimated wall time in seconds (one core of the machine REPRODUCE.md measured) and exit "
        "without training: `make slurm` sets its time limit from it")
+      ("print-settings", po::bool_switch(&print_settings),
+       "print the run's full effective settings (every option that shapes its results, one name=value a line, "
+       "as its checkpoint is tagged) and exit without training: two commands that print the same lines make "
+       "the same bytes, which `make sweep` uses to copy a grid setting already stored as a run of the paper")
       ("stop-with-parent", po::bool_switch(&spec.stop_with_parent),
        "stop (as by SIGTERM) when the process that started the run ends: make's runs use it, so that "
        "killing make never leaves a trainer writing");
@@ -130,8 +135,8 @@ void stop_with_parent() {
 int train(int argc, char** argv) {
   RunSpec spec;
   std::string config, seed;
-  bool estimate = false;
-  po::options_description common = common_options(spec, config, seed, estimate);
+  bool estimate = false, print_settings = false;
+  po::options_description common = common_options(spec, config, seed, estimate, print_settings);
 
   const std::string name = algorithm_name(argc, argv);
   bool help = false;
@@ -162,12 +167,16 @@ int train(int argc, char** argv) {
   if (spec.stop_with_parent) stop_with_parent();
   spec.seed = parse_seed(seed);
   check_real_options(vm);
-  if (!spec.out.empty() && !estimate) check_output_path("--out", spec.out, {config});
+  if (!spec.out.empty() && !estimate && !print_settings) check_output_path("--out", spec.out, {config});
   spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
   if (estimate) {
     std::printf("%.0f\n", std::ceil(algorithm.estimated_seconds(vm, spec)));
+    return 0;
+  }
+  if (print_settings) {
+    std::fputs(spec.settings.c_str(), stdout);
     return 0;
   }
   try {

@@ -55,7 +55,8 @@ std::string run_settings(const po::variables_map& vm, const RunSpec& spec) {
   std::string text = "seed=" + std::to_string(spec.seed) + "\n";
   for (const auto& [name, value] : vm) {  // sorted by name
     if (name == "out" || name == "quiet" || name == "config" || name == "stop-with-parent" || name == "help" ||
-        name == "seed" || name == "restart-stale-checkpoint" || name == "estimate-seconds")  // (none shapes the results)
+        name == "seed" || name == "restart-stale-checkpoint" || name == "estimate-seconds" ||
+        name == "print-settings")  // (none shapes the results)
       continue;
     text += name + "=" + value_text(value.value()) + "\n";
   }

@@ -258,13 +258,17 @@ std::string cost_block(const Args& args, const ReportSources& s) {
   };
   std::map<std::string, RunClass> classes;
   std::map<std::string, int> cpus;
-  int resumed = 0;
+  int resumed = 0, copied = 0;
   for (const auto& [config, files] : stored_configurations(s.inputs.results_dir + "/runs")) {
     RunClass& c = classes[run_class(config)];
     for (const auto& file : files) {
       ++c.stored;
       const std::string path = provenance_path(file.second);
       const auto provenance = read_provenance(path);
+      if (provenance.count("copied_from")) {  // a grid run copied from its twin (scripts/copy-same-run): no time
+        ++copied;
+        continue;
+      }
       const auto wall = wall_seconds(provenance, path);
       if (!wall) continue;
       c.seconds.push_back(*wall);
@@ -274,7 +278,7 @@ std::string cost_block(const Args& args, const ReportSources& s) {
       resumed += again != provenance.end() && again->second == "yes";
     }
   }
-  std::string md = header({"runs of", "stored", "with provenance", "wall time per run: median (min–max)", "total"});
+  std::string md = header({"runs of", "stored", "timed", "wall time per run: median (min–max)", "total"});
   RunClass all;
   for (const auto& [name, c] : classes) {
     const auto times = time_cells(c.seconds);
@@ -287,9 +291,12 @@ std::string cost_block(const Args& args, const ReportSources& s) {
   std::vector<std::string> seen;
   for (const auto& [cpu, n] : cpus) seen.push_back(cpu + " (" + runs_word(n) + ")");
   md += "\n" + (seen.empty() ? std::string("No provenance names a CPU.") : (seen.size() == 1 ? "CPU: " : "CPUs: ") + joined(seen, ", ") + ".");
-  md += resumed ? " " + runs_word(resumed) + " resumed from a checkpoint: the wall time of each counts its work before and after the checkpoint, not the work lost after it.\n"
-                : std::string(" No run resumed from a checkpoint.\n");
-  return md;
+  md += resumed ? " " + runs_word(resumed) + " resumed from a checkpoint: the wall time of each counts its work before and after the checkpoint, not the work lost after it."
+                : std::string(" No run resumed from a checkpoint.");
+  if (copied)
+    md += " " + runs_word(copied) + " of the grid " + (copied == 1 ? "is a copy" : "are copies") +
+          " of the paper's run with the same settings (its provenance says which): no time, not timed.";
+  return md + "\n";
 }
 
 // ablations: the package's own choices against the authors', the table of results/claims.md.
