@@ -295,7 +295,8 @@ std::string cost_block(const Args& args, const ReportSources& s) {
                 : std::string(" No run resumed from a checkpoint.");
   if (copied)
     md += " " + runs_word(copied) + " of the grid " + (copied == 1 ? "is a copy" : "are copies") +
-          " of the paper's run with the same settings (its provenance says which): no time, not timed.";
+          " of the paper's run with the same settings (" + (copied == 1 ? "its" : "each one's") +
+          " provenance says which): no time, not timed.";
   return md + "\n";
 }
 
