@@ -58,7 +58,7 @@ help:
 	@echo "make figures       every figure as PNG and PDF, drawn from what is stored (seconds, no training)"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4),"
 	@echo "                   figure-final (each seed's final reward, IQM and interval); BAND=ci shades the interval"
-	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each), for claim C5"
+	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
