@@ -449,7 +449,7 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
                       "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%", "", ""};
     const std::vector<int>& ns = kSweepN;
     const std::vector<std::string>& etas = kSweepEta;
-    const std::vector<std::string> envs = {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"};
+    const std::vector<std::string>& envs = environment_ids();  // the grid's, in the Makefile's ENVS order
     std::string missing;
     std::map<std::string, double> final_reward;
     auto key = [](const std::string& env, int n, const std::string& eta, int e) {
@@ -680,8 +680,8 @@ void check_inputs(ClaimInputs& in, const std::vector<std::string>& best) {
 std::string report_latex(const ReportSources& sources) {
   const std::string anchors = anchors_dir_of(sources.inputs);
   std::string sweep;
-  for (const auto& env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"})
-    sweep += "\\par\\medskip\\noindent\\textbf{" + std::string(env) + "}\\par\n" +
+  for (const auto& env : environment_ids())
+    sweep += "\\par\\medskip\\noindent\\textbf{" + env + "}\\par\n" +
              markdown_table_latex(render_block("sweep", {env}, sources));
   return "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
          "\\newcommand{\\anchortable}{%\n" +
