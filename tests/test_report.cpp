@@ -19,16 +19,22 @@ namespace {
 
 const std::string kRoot = "build/test_report";
 
-// One run of 20 rows that all hold these values: its final values are these values.
-void write_run(const std::string& config, int seed, double reward, double eval_reward = 300, double loss = 0.25,
-               double entropy = 0.5, double kl = 0.125) {
-  const std::string dir = kRoot + "/runs/" + config;
+// One run of 20 rows under ROOT/runs that all hold these values: its final values are these values.
+void write_run_in(const std::string& root, const std::string& config, int seed, double reward, double eval_reward = 300,
+                  double loss = 0.25, double entropy = 0.5, double kl = 0.125) {
+  const std::string dir = root + "/runs/" + config;
   fs::create_directories(dir);
   std::ofstream f(dir + "/seed" + std::to_string(seed) + ".csv");
   f << RunLog::header() << "\n";
   for (int row = 1; row <= 20; ++row)
     f << row << "," << row * 10000 << "," << reward << "," << eval_reward << "," << loss << "," << entropy << "," << kl
       << ",10,1.0\n";
+}
+
+// The same in the fixture tree.
+void write_run(const std::string& config, int seed, double reward, double eval_reward = 300, double loss = 0.25,
+               double entropy = 0.5, double kl = 0.125) {
+  write_run_in(kRoot, config, seed, reward, eval_reward, loss, entropy, kl);
 }
 
 // RUN's provenance file: a comment, then `lines`.
@@ -242,14 +248,9 @@ TEST_CASE("sweep: once its 15 settings at E = 64 are stored, where the paper's s
   // Pendulum at E = 64: final reward 10 n + eta's index; the paper's n50-eta0.1 (index 1) gives 501.
   auto write_grid = [&](double paper_setting) {
     for (int n : kSweepN)
-      for (std::size_t i = 0; i < kSweepEta.size(); ++i) {
-        const std::string dir = root + "/runs/" + sweep_config("Pendulum-v1", n, kSweepEta[i], 64);
-        fs::create_directories(dir);
-        const double reward = n == 50 && i == 1 ? paper_setting : 10.0 * n + static_cast<double>(i);
-        std::ofstream f(dir + "/seed1.csv");
-        f << RunLog::header() << "\n";
-        for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << "," << reward << ",0,1,0.5,0.1,10,1.0\n";
-      }
+      for (std::size_t i = 0; i < kSweepEta.size(); ++i)
+        write_run_in(root, sweep_config("Pendulum-v1", n, kSweepEta[i], 64), 1,
+                     n == 50 && i == 1 ? paper_setting : 10.0 * n + static_cast<double>(i));
   };
   ClaimInputs in;
   in.results_dir = root;
