@@ -66,7 +66,9 @@ TEST_CASE("a program built for an extension this CPU lacks stops before main, ex
   CHECK(run_shell(dir + "/probe >" + dir + "/out 2>" + dir + "/err") == kUnsupportedCpu);
   CHECK(read_text(dir + "/out").empty());
   const std::string err = read_text(dir + "/err");
-  CHECK(err.rfind("micarl: this CPU lacks avx512fp16, which this binary was built to use (it needs ", 0) == 0);
+  // It names what is missing: AVX512-FP16 at least (a CPU without AVX-512 at all lacks AVX512F and BW too).
+  CHECK(err.rfind("micarl: this CPU lacks ", 0) == 0);
+  CHECK(err.find("avx512fp16, which this binary was built to use (it needs ") != std::string::npos);
   CHECK(err.find(" avx512fp16): build it on this machine (make)") != std::string::npos);
 #endif
 }
