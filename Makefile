@@ -65,6 +65,7 @@ help:
 	@echo "                   and the generated blocks of REPRODUCE.md"
 	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
 	@echo "make provenance    stored runs without a clean provenance file run again; the same bytes get the re-run's"
+	@echo "make eval-end      stored runs without the eval_end column run again; the same bytes in every old column: replaced"
 	@echo "make test-pipeline runs killed and resumed, figures from a fixture tree, a malformed result (CI)"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
@@ -375,6 +376,23 @@ selected_runs = $(call uniq,$(shell set -- $(foreach r,$(RUNS),$(call run_name,$
 uniq = $(if $(1),$(firstword $(1)) $(call uniq,$(filter-out $(firstword $(1)),$(1))))
 missing_runs = $(foreach r,$(selected_runs),$(if $(wildcard $r),,$r))
 print_lines = $(if $(strip $(1)),printf '%s\n' $(1),true)
+
+# The eval_end column (one evaluation protocol for every algorithm, src/common/evaluation.hpp):
+# every stored run of `make runs` and of the ablations that was stored before it existed is run
+# again in full, and replaces the stored one only if every column it had (but seconds) comes back
+# byte for byte (tests/check_results.sh --remake). One rule per run, `make -j2 eval-end` two at a
+# time, the paper's main configurations first; a run interrupted resumes from its checkpoint under
+# build/remake/. Byte equality needs the instruction set the run was stored with: runs stored for
+# another are skipped with a note (their provenance says which). The grid keeps its files.
+EVAL_END_ORDER = $(call runs_of,$(MAIN_CONFIGS)) $(PAPER_RUNS) $(call runs_of,$(ABLATION_CONFIGS) $(PRECISION_CONFIGS:%=%-bf16))
+.PHONY: eval-end
+eval-end:
+	@runs=$$(for r in $(call uniq,$(EVAL_END_ORDER)); do \
+	  [ -f $$r ] && ! head -n 1 $$r | grep -q ',eval_end$$' && echo remake/$$r; done); \
+	echo "eval-end: $$(echo $$runs | wc -w) stored runs without the eval_end column to run again"; \
+	[ -z "$$runs" ] || $(MAKE) --no-print-directory $$runs
+remake/%: | $(MICARL)
+	@CONFIG_DIR=$(CONFIG_DIR) tests/check_results.sh $(MICARL) --remake $*
 
 # The pipeline from runs to figures on a tiny set, for real (tests/pipeline/run): make runs killed
 # with SIGKILL and run again gives the files of an uninterrupted run; make figures from a fixture

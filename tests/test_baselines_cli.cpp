@@ -36,7 +36,7 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
     CHECK(rows[0] == micarl::RunLog::header(micarl::RunSchema::baseline));
     for (std::size_t r = 1; r < rows.size(); ++r) {
       const auto f = split_fields(rows[r]);
-      REQUIRE(f.size() == 12);
+      REQUIRE(f.size() == 13);
       CHECK(f[0] == std::to_string(r));
       CHECK(f[1] == std::to_string(r * 1000));
       CHECK(f[3] != "nan");  // two evaluations per row
@@ -49,11 +49,22 @@ TEST_CASE("baseline results files: schema, one row per window, same seed same by
       CHECK(f[10] == (dqn ? "nan" : f[10]));
       CHECK(f[11] == (dqn ? "nan" : f[11]));
       if (!dqn) CHECK(f[10] != f[5]);
+      CHECK(std::stod(f[12]) > 5);  // eval_end: the row's 100 paired episodes
     }
     CHECK(without_seconds("build/test_bl_a.csv") == without_seconds("build/test_bl_b.csv"));
     CHECK(without_seconds("build/test_bl_a.csv") != without_seconds("build/test_bl_c.csv"));
+    // eval_end has its own streams: without it every other column is the same, eval_reward included.
+    REQUIRE(run(algo + " --seed 3 --eval-end-episodes 0 --out build/test_bl_d.csv") == 0);
+    const auto d = read_lines("build/test_bl_d.csv");
+    REQUIRE(d.size() == rows.size());
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      auto fa = split_fields(rows[r]), fd = split_fields(d[r]);
+      CHECK(fd[12] == "nan");
+      fa[8] = fd[8] = "", fa[12] = fd[12] = "";
+      CHECK(fa == fd);
+    }
   }
-  for (const char* f : {"build/test_bl_a.csv", "build/test_bl_b.csv", "build/test_bl_c.csv"}) std::remove(f);
+  for (const char* f : {"build/test_bl_a.csv", "build/test_bl_b.csv", "build/test_bl_c.csv", "build/test_bl_d.csv"}) std::remove(f);
 }
 
 TEST_CASE("the _last columns: the means' value in a window of one update, and in one without") {
@@ -67,7 +78,7 @@ TEST_CASE("the _last columns: the means' value in a window of one update, and in
     REQUIRE(rows.size() == (algo.find("a2c") != std::string::npos ? 6u : 5u));
     for (std::size_t r = 1; r < rows.size(); ++r) {
       const auto f = split_fields(rows[r]);
-      REQUIRE(f.size() == 12);
+      REQUIRE(f.size() == 13);
       CAPTURE(rows[r]);
       CHECK(f[9] == f[4]);
       CHECK(f[10] == f[5]);

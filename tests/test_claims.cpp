@@ -21,7 +21,7 @@ void write_runs(const std::string& root, const std::string& config, Reward&& rew
   fs::create_directories(root + "/runs/" + config);
   for (int seed = 1; seed <= seeds; ++seed) {
     std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
-    f << RunLog::header() << "\n";
+    f << RunLog::header(RunSchema::micarl, false) << "\n";
     for (int row = 1; row <= 100; ++row) {
       const double r = reward(row, seed);
       f << row << "," << row * 10000 << "," << r << "," << r << "," << loss << "," << entropy << ","
@@ -168,7 +168,7 @@ TEST_CASE("C2 is judged on the paper's curves and like for like") {
     fs::create_directories(root + "/runs/" + config);
     for (int seed = 1; seed <= 5; ++seed) {
       std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
-      f << RunLog::header() << "\n";
+      f << RunLog::header(RunSchema::micarl, false) << "\n";
       for (int row = 1; row <= 100; ++row)
         f << row << "," << row * 10000 << "," << -80 - seed << "," << (config[0] == 'm' ? -150 : -80 - seed)
           << ",1,0.5,0.01,10,1.0\n";

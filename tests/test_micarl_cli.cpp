@@ -35,7 +35,7 @@ TEST_CASE("micarl results file: one row per iteration, same seed same bytes, oth
   CHECK(rows[0] == micarl::RunLog::header());
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto f = split_fields(rows[r]);
-    REQUIRE(f.size() == 9);
+    REQUIRE(f.size() == 10);
     CHECK(f[0] == std::to_string(r));
     CHECK(f[1] == std::to_string(r * 400));
     CHECK(std::stod(f[2]) > 5);   // training episodes completed
@@ -45,23 +45,32 @@ TEST_CASE("micarl results file: one row per iteration, same seed same bytes, oth
     CHECK(std::stod(f[5]) <= 1.0);
     CHECK(std::stod(f[6]) >= 0);  // KL
     CHECK(f[7] == std::to_string(3 * r));
+    CHECK(std::stod(f[9]) > 5);   // eval_end: the row's 100 paired episodes
   }
   CHECK(without_seconds("build/test_mc_a.csv") == without_seconds("build/test_mc_b.csv"));
   CHECK(without_seconds("build/test_mc_a.csv") != without_seconds("build/test_mc_c.csv"));
-  // Evaluation has its own random stream: turning it off does not change training.
-  REQUIRE(micarl_train(kShort + " --envs 4 --seed 5 --eval-episodes 0 --out build/test_mc_d.csv") == 0);
-  const auto a = read_lines("build/test_mc_a.csv"), d = read_lines("build/test_mc_d.csv");
+  // Each evaluation has its own random streams: turning both off changes no training column, and
+  // turning eval_end off changes no other column (eval_reward included).
+  REQUIRE(micarl_train(kShort + " --envs 4 --seed 5 --eval-episodes 0 --eval-end-episodes 0 --out build/test_mc_d.csv") == 0);
+  REQUIRE(micarl_train(kShort + " --envs 4 --seed 5 --eval-episodes 2 --eval-end-episodes 0 --out build/test_mc_f.csv") == 0);
+  const auto a = read_lines("build/test_mc_a.csv"), d = read_lines("build/test_mc_d.csv"), g = read_lines("build/test_mc_f.csv");
   REQUIRE(d.size() == a.size());
+  REQUIRE(g.size() == a.size());
   for (std::size_t r = 1; r < a.size(); ++r) {
-    auto fa = split_fields(a[r]), fd = split_fields(d[r]);
+    auto fa = split_fields(a[r]), fd = split_fields(d[r]), fg = split_fields(g[r]);
     CHECK(fd[3] == "nan");
-    fa[3] = fd[3] = "", fa[8] = fd[8] = "";
+    CHECK(fd[9] == "nan");
+    CHECK(fg[9] == "nan");
+    fa[8] = fd[8] = fg[8] = "", fa[9] = fd[9] = fg[9] = "";
+    CHECK(fa == fg);
+    fa[3] = fd[3] = "";
     CHECK(fa == fd);
   }
   // One environment copy: the paper's sampling.
   REQUIRE(micarl_train(kShort + " --envs 1 --out build/test_mc_e.csv") == 0);
   CHECK(read_lines("build/test_mc_e.csv").size() == 4u);
-  for (const char* f : {"build/test_mc_a.csv", "build/test_mc_b.csv", "build/test_mc_c.csv", "build/test_mc_d.csv", "build/test_mc_e.csv"})
+  for (const char* f : {"build/test_mc_a.csv", "build/test_mc_b.csv", "build/test_mc_c.csv", "build/test_mc_d.csv", "build/test_mc_e.csv",
+                        "build/test_mc_f.csv"})
     std::remove(f);
 }
 

@@ -25,7 +25,7 @@ void write_run_in(const std::string& root, const std::string& config, int seed, 
   const std::string dir = root + "/runs/" + config;
   fs::create_directories(dir);
   std::ofstream f(dir + "/seed" + std::to_string(seed) + ".csv");
-  f << RunLog::header() << "\n";
+  f << RunLog::header(RunSchema::micarl, false) << "\n";
   for (int row = 1; row <= 20; ++row)
     f << row << "," << row * 10000 << "," << reward << "," << eval_reward << "," << loss << "," << entropy << "," << kl
       << ",10,1.0\n";

@@ -16,8 +16,10 @@ std::string write(const std::string& name, const std::string& text) {
   std::ofstream(path) << text;
   return path;
 }
-std::string header() { return std::string(RunLog::header()) + "\n"; }
-std::string baseline_header() { return RunLog::header(RunSchema::baseline) + "\n"; }
+// The headers of files stored before the eval_end column (still read), and of those written now.
+std::string header() { return RunLog::header(RunSchema::micarl, false) + "\n"; }
+std::string baseline_header() { return RunLog::header(RunSchema::baseline, false) + "\n"; }
+std::string header_now() { return RunLog::header(RunSchema::micarl) + "\n"; }
 }  // namespace
 
 TEST_CASE("a malformed results file is refused with its file and line") {
@@ -99,9 +101,13 @@ TEST_CASE("a header that is neither MicaRL's nor the baselines' is refused, nami
     const std::string first_line = text.substr(0, text.find('\n'));
     CHECK_THROWS_WITH_AS(read_results(path), doctest::Contains((name + ":1: not the header of a run: '" + first_line + "'").c_str()),
                          ResultsFileError);
-    CHECK_THROWS_WITH_AS(read_results(path), doctest::Contains(("(expected MicaRL's (and the old baselines') '" + RunLog::header() +
-                                                                "' or the baselines' '" + RunLog::header(RunSchema::baseline) + "')")
-                                                                   .c_str()),
+    CHECK_THROWS_WITH_AS(read_results(path),
+                         doctest::Contains(("(expected MicaRL's (and the oldest baselines') '" + RunLog::header() +
+                                            "' or the baselines' '" + RunLog::header(RunSchema::baseline) +
+                                            "' or MicaRL's (and the oldest baselines') without eval_end '" +
+                                            RunLog::header(RunSchema::micarl, false) + "' or the baselines' without eval_end '" +
+                                            RunLog::header(RunSchema::baseline, false) + "')")
+                                               .c_str()),
                          ResultsFileError);
   }
   CHECK(read_results(write("rt_h_micarl.csv", header() + row9)).rows.size() == 1);
@@ -138,4 +144,34 @@ TEST_CASE("the authors' files (ResultsKind::any): any header of names, the same 
   CHECK_THROWS_WITH_AS(read_results(anchor), doctest::Contains("bad column name 'reward_MicaRL'"), ResultsFileError);
   const auto bad = write("rt_anchor_bad.csv", "row,reward_MicaRL\n1,-\n");
   CHECK_THROWS_WITH_AS(read_results(bad, ResultsKind::any), doctest::Contains("rt_anchor_bad.csv:2: column 'reward_MicaRL'"), ResultsFileError);
+}
+
+TEST_CASE("eval_end: the last column of the files written now; runs with and without it averaged over the columns they share") {
+  CHECK(RunLog::header() == RunLog::header(RunSchema::micarl, false) + ",eval_end");
+  CHECK(RunLog::header(RunSchema::baseline) == RunLog::header(RunSchema::baseline, false) + ",eval_end");
+  const auto now = write("rt_end_now.csv", header_now() + "1,10,1,nan,0.5,nan,nan,0,0.1,7\n2,20,3,nan,0.25,nan,nan,0,0.2,9\n");
+  const auto now2 = write("rt_end_now2.csv", header_now() + "1,10,3,nan,1.5,nan,nan,0,0.1,8\n2,20,5,nan,0.75,nan,nan,0,0.3,nan\n");
+  const auto old = write("rt_end_old.csv", header() + "1,10,3,nan,1.5,nan,nan,0,0.1\n2,20,5,nan,0.75,nan,nan,0,0.3\n");
+  const ResultsTable run = read_results(now);
+  CHECK(run.values("eval_end") == std::vector<double>{7, 9});
+  // Both with it: eval_end is averaged like any column (NaN skipped).
+  const ResultsTable both = mean_over_runs({run, read_results(now2)});
+  CHECK(both.columns == mean_columns(run.columns));
+  CHECK(both.values("eval_end_mean") == std::vector<double>{7.5, 9});
+  // One without it: the other columns are averaged, eval_end is left out (whichever comes first).
+  for (const auto& order : {std::vector<std::string>{now, old}, std::vector<std::string>{old, now}}) {
+    const ResultsTable mixed = mean_over_runs({read_results(order[0]), read_results(order[1])});
+    CHECK(mixed.columns == mean_columns(read_results(old).columns));
+    CHECK(mixed.values("reward_mean") == std::vector<double>{2, 4});
+    write_results(mixed, "build/rt_end_mixed_mean.csv");
+    CHECK(read_results("build/rt_end_mixed_mean.csv", ResultsKind::mean).columns == mixed.columns);
+  }
+  write_results(both, "build/rt_end_mean.csv");
+  CHECK(read_results("build/rt_end_mean.csv", ResultsKind::mean).values("eval_end_mean")[0] == 7.5);
+  // A MicaRL file with eval_end is still never averaged with a baseline's.
+  const auto baseline = write("rt_end_bl.csv", RunLog::header(RunSchema::baseline) + "\n1,10,1,2,0.5,0.9,0.01,256,0.1,0.25,0.8,0.02,3\n"
+                                                                                   "2,20,3,4,0.25,0.7,0.03,256,0.2,0.5,0.6,nan,4\n");
+  CHECK(read_results(baseline).values("eval_end") == std::vector<double>{3, 4});
+  CHECK_THROWS_WITH_AS(mean_over_runs({run, read_results(baseline)}), doctest::Contains("runs with other columns cannot be averaged"),
+                       ResultsFileError);
 }

@@ -39,9 +39,11 @@ TEST_CASE("a results file appears under its name only when the run is complete")
   std::remove(path.c_str());
 }
 
-TEST_CASE("MicaRL's nine columns; the baselines' add the window's last update after seconds") {
-  CHECK(RunLog::header() == "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds");
-  CHECK(RunLog::header(RunSchema::baseline) == RunLog::header() + ",loss_last,entropy_last,kl_last");
+TEST_CASE("MicaRL's nine columns; the baselines' add the window's last update after seconds; eval_end ends both") {
+  CHECK(RunLog::header(RunSchema::micarl, false) == "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds");
+  CHECK(RunLog::header() == "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds,eval_end");
+  CHECK(RunLog::header(RunSchema::baseline) ==
+        RunLog::header(RunSchema::micarl, false) + ",loss_last,entropy_last,kl_last,eval_end");
   const std::string path = "build/test_run_log_baseline.csv";
   {
     RunLog log(path, "test", 1, true, nullptr, RunSchema::baseline);
@@ -50,6 +52,7 @@ TEST_CASE("MicaRL's nine columns; the baselines' add the window's last update af
     row.kl = 0.125;
     row.loss_last = 0.75;
     row.kl_last = 0.0625;  // entropy_last: nan
+    row.eval_end = 123.5;
     log.add(row);
     log.finish();
   }
@@ -57,8 +60,8 @@ TEST_CASE("MicaRL's nine columns; the baselines' add the window's last update af
   REQUIRE(lines.size() == 2);
   CHECK(lines[0] == RunLog::header(RunSchema::baseline));
   CHECK(lines[1].rfind("1,10,9.5,nan,0.25,0.5,0.125,0,", 0) == 0);
-  CHECK(lines[1].substr(lines[1].size() - 16) == ",0.75,nan,0.0625");
-  CHECK(micarl::testing::split_fields(lines[1]).size() == 12);
+  CHECK(lines[1].substr(lines[1].size() - 22) == ",0.75,nan,0.0625,123.5");
+  CHECK(micarl::testing::split_fields(lines[1]).size() == 13);
   std::remove(path.c_str());
   std::remove(provenance_path(path).c_str());
 }

@@ -44,7 +44,7 @@ std::string leftovers(const std::string& dir, const std::vector<std::string>& ke
 // A results file of `rows` rows.
 void write_run(const std::string& path, int rows, double reward) {
   std::ofstream f(path);
-  f << micarl::RunLog::header() << "\n";
+  f << micarl::RunLog::header(micarl::RunSchema::micarl, false) << "\n";
   for (int r = 1; r <= rows; ++r) f << r << "," << r * 100 << "," << reward + r << ",nan,0.5,0.9,0.01,3,0.125\n";
 }
 

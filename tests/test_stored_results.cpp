@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "cli_helpers.hpp"
 
@@ -24,12 +25,22 @@ TEST_CASE("the first rows of stored MicaRL and A2C runs come back byte for byte 
            text.find("results/runs/" + run + "/seed1.csv: skipped") != std::string::npos));
 }
 
+// A2C CartPole seed 1 as the run rule makes it (configs/a2c-CartPole-v1.ini), made by this binary
+// (its first `rows` rows only, when given): a stored run that this machine can reproduce, whatever
+// instruction set the package's own stored runs were made for. Its provenance goes beside it.
+void make_a2c_run(const std::string& path, int rows = 0) {
+  const std::string limit = rows ? " --steps " + std::to_string(rows * 10000) : "";
+  REQUIRE(run_shell("build/micarl train --config configs/a2c-CartPole-v1.ini --seed 1 --quiet" + limit + " --out " + path +
+                    " 2>/dev/null") == 0);
+}
+
 TEST_CASE("check-results names the first row that differs, exits 1, and skips another instruction set") {
   const std::string dir = "build/test_check_results/runs/a2c-CartPole-v1";
   fs::remove_all("build/test_check_results");
   fs::create_directories(dir);
-  // Row 2 of a copy of a stored run, one digit changed.
-  std::ifstream in("results/runs/a2c-CartPole-v1/seed1.csv");
+  make_a2c_run("build/test_check_results/source.csv", 3);
+  // Row 2 of a copy of such a run, one digit changed.
+  std::ifstream in("build/test_check_results/source.csv");
   std::ofstream copy(dir + "/seed1.csv");
   std::string line;
   for (int k = 0; std::getline(in, line); ++k) {
@@ -41,24 +52,33 @@ TEST_CASE("check-results names the first row that differs, exits 1, and skips an
   CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
   CHECK(read_text("build/test_check_results/out").find("check-results: 0 same, 1 differ, 0 skipped") != std::string::npos);
   // Stored by a binary for another instruction set: equal bytes are not expected, so it is skipped.
-  { std::ofstream(dir + "/seed1.provenance") << "compiler = g++ 12.2.0\nmarch = armv8-a\n"; }
+  { std::ofstream(dir + "/seed1.provenance") << "compiler = g++ 12.2.0\nmarch = armv8-a\nisa = armv8-a+neon\n"; }
   CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") == 0);
   CHECK(read_text("build/test_check_results/out").find("skipped (stored by a binary for armv8-a (g++ 12.2.0)") != std::string::npos);
+  // The same -march name is not the same instruction set: GCC 12 calls both a Zen 3 and a Zen 5
+  // "znver3", and only the second has AVX-512. The isa line decides.
+  std::string provenance = read_text("build/test_check_results/source.provenance");
+  const std::size_t isa = provenance.find("\nisa = ") + 7;
+  const std::string own = provenance.substr(isa, provenance.find('\n', isa) - isa);
+  const std::string other = own.find("+avx512f") != std::string::npos ? own.substr(0, own.find("+avx512f")) : own + "+avx512f";
+  { std::ofstream(dir + "/seed1.provenance") << std::string(provenance).replace(isa, own.size(), other); }
+  CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") == 0);
+  CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: skipped") != std::string::npos);
+  // An extension that does not change the arithmetic (here sha), and the older, shorter isa lines
+  // that listed only the vector extensions, are the same target.
+  const std::string shorter = own.find("+sha") != std::string::npos ? std::string(own).erase(own.find("+sha"), 4) : own + "+sha";
+  { std::ofstream(dir + "/seed1.provenance") << std::string(provenance).replace(isa, own.size(), shorter); }
+  CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") != 0);
+  CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
   fs::remove_all("build/test_check_results");
 }
 
 TEST_CASE("make provenance's check writes a provenance file only for a run that comes back the same") {
   const std::string dir = "build/test_write_provenance/runs/a2c-CartPole-v1";
-  const std::string stored = "results/runs/a2c-CartPole-v1/seed1";
+  const std::string stored = "build/test_write_provenance/source";  // a whole run by this binary
   fs::remove_all("build/test_write_provenance");
   fs::create_directories(dir);
-  // Byte equality is expected only on the instruction set the stored run was made for.
-  run_shell("build/micarl build-info | grep '^march = ' >build/test_write_provenance/march");
-  const std::string stored_march = read_text(stored + ".provenance").substr(read_text(stored + ".provenance").find("\nmarch = ") + 1);
-  if (stored_march.rfind(read_text("build/test_write_provenance/march"), 0) != 0) {
-    MESSAGE("skipped: " << stored << " was made for another instruction set than this binary's");
-    return;
-  }
+  make_a2c_run(stored + ".csv");
   fs::copy_file(stored + ".csv", dir + "/seed1.csv");
   const std::string check = "tests/check_results.sh build/micarl --write-provenance " + dir + "/seed1.csv >build/test_write_provenance/out 2>&1";
   CHECK(run_shell(check) == 0);
@@ -68,16 +88,24 @@ TEST_CASE("make provenance's check writes a provenance file only for a run that 
   CHECK(written.find("\nsource_commit = ") != std::string::npos);
   CHECK(written.find("\nwall_seconds = ") != std::string::npos);
   // One that names a build with uncommitted changes is replaced the same way; a clean one stays.
-  std::string dirty = read_text(stored + ".provenance");
-  dirty.replace(dirty.find("source_uncommitted_changes = no"), 31, "source_uncommitted_changes = yes");
+  // (The run made above names this build, clean or not: both kinds are written from it here.)
+  auto with_changes = [&](const char* value) {
+    std::string text = read_text(stored + ".provenance");
+    const std::size_t at = text.find("source_uncommitted_changes = ") + 29;
+    return text.replace(at, text.find('\n', at) - at, value);
+  };
+  std::string dirty = with_changes("yes");
   dirty.replace(dirty.find("source_sha256 = ") + 16, 64, std::string(64, 'a'));
   { std::ofstream(dir + "/seed1.provenance") << dirty; }
   CHECK(run_shell(check) == 0);
   CHECK(read_text(dir + "/seed1.provenance").find("first made by a build with uncommitted changes (source_sha256 " + std::string(64, 'a') + ")") != std::string::npos);
-  CHECK(read_text(dir + "/seed1.provenance").find("\nsource_uncommitted_changes = no") != std::string::npos);
-  fs::copy_file(stored + ".provenance", dir + "/seed1.provenance", fs::copy_options::overwrite_existing);
+  // (The re-run's own line: this build's, as build-info prints it.)
+  run_shell("build/micarl build-info | grep '^source_uncommitted_changes = ' >build/test_write_provenance/changes");
+  CHECK(read_text(dir + "/seed1.provenance").find("\n" + read_text("build/test_write_provenance/changes")) != std::string::npos);
+  const std::string clean = with_changes("no");
+  { std::ofstream(dir + "/seed1.provenance") << clean; }
   CHECK(run_shell(check) == 0);
-  CHECK(read_text(dir + "/seed1.provenance") == read_text(stored + ".provenance"));
+  CHECK(read_text(dir + "/seed1.provenance") == clean);
   // A run that does not come back the same gets none.
   fs::remove(dir + "/seed1.provenance");
   std::string text = read_text(stored + ".csv");
@@ -88,4 +116,60 @@ TEST_CASE("make provenance's check writes a provenance file only for a run that 
   CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: differs from row 100") != std::string::npos);
   CHECK(!fs::exists(dir + "/seed1.provenance"));
   fs::remove_all("build/test_write_provenance");
+}
+
+TEST_CASE("--remake: a run stored before eval_end gets it only when every column it had comes back the same") {
+  const std::string root = "build/test_remake";
+  const std::string dir = root + "/runs/a2c-CartPole-v1";
+  fs::remove_all(root);
+  fs::remove_all("build/remake/" + root);
+  fs::create_directories(dir);
+  make_a2c_run(root + "/source.csv");
+  // A run as stored before the column existed: the same run without its last column.
+  auto without_eval_end = [](const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+    return out;
+  };
+  const std::string old_run = without_eval_end(read_text(root + "/source.csv"));
+  REQUIRE(old_run.rfind("iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds,loss_last,entropy_last,kl_last\n", 0) == 0);
+  // Its provenance: this binary's (the same instruction set), with another commit and wall time.
+  auto line_set = [](std::string text, const std::string& key, const std::string& value) {
+    const std::size_t at = text.find("\n" + key + " = ") + key.size() + 4;
+    return text.replace(at, text.find('\n', at) - at, value);
+  };
+  const std::string old_provenance =
+      line_set(line_set(read_text(root + "/source.provenance"), "source_commit", "0123456789abcdef"), "wall_seconds", "6.5");
+  { std::ofstream(dir + "/seed1.csv") << old_run; }
+  { std::ofstream(dir + "/seed1.provenance") << old_provenance; }
+  const std::string remake = "tests/check_results.sh build/micarl --remake " + dir + "/seed1.csv >" + root + "/out 2>" + root + "/err";
+  CHECK(run_shell(remake) == 0);
+  CHECK(read_text(root + "/out").find(dir + "/seed1.csv: remade with its new columns (eval_end)") != std::string::npos);
+  // Now the stored run is the re-run, eval_end and all; its provenance says what was compared.
+  CHECK(without_seconds(dir + "/seed1.csv") == without_seconds(root + "/source.csv"));
+  const std::string provenance = read_text(dir + "/seed1.provenance");
+  CHECK(provenance.find("# (eval_end).") != std::string::npos);
+  CHECK(provenance.find("\nremade_from_source_commit = 0123456789abcdef\n") != std::string::npos);
+  CHECK(provenance.find("\nremade_from_wall_seconds = 6.5\n") != std::string::npos);
+  CHECK(provenance.find("\nwall_seconds = ") != std::string::npos);
+  CHECK(!fs::exists("build/remake/" + dir + "/seed1.csv"));
+  // Again: nothing to add.
+  CHECK(run_shell(remake) == 0);
+  CHECK(read_text(root + "/out").find("nothing to add") != std::string::npos);
+  // An old run that does not come back the same (one digit of its last row's steps) is kept as it
+  // was, with its provenance; the re-run that differs is left for inspection.
+  std::string tampered = old_run;
+  const std::size_t last_row = tampered.rfind('\n', tampered.size() - 2) + 1;
+  char& digit = tampered[tampered.find(',', last_row) + 1];
+  digit = digit == '9' ? '8' : '9';
+  { std::ofstream(dir + "/seed1.csv") << tampered; }
+  { std::ofstream(dir + "/seed1.provenance") << old_provenance; }
+  CHECK(run_shell(remake) != 0);
+  CHECK(read_text(root + "/out").find(dir + "/seed1.csv: differs from row 100") != std::string::npos);
+  CHECK(read_text(root + "/out").find("kept as it was; the re-run that differs is build/remake/" + dir + "/seed1.csv") != std::string::npos);
+  CHECK(read_text(dir + "/seed1.csv") == tampered);
+  CHECK(read_text(dir + "/seed1.provenance") == old_provenance);
+  fs::remove_all(root);
+  fs::remove_all("build/remake/" + root);
 }

@@ -153,10 +153,10 @@ void A2c::update() {
   ++updates_;
 }
 
-void A2c::act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions) {
+void A2c::act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions, Rng& rng) {
   policy_.forward(observations, eval_ws_);
   const auto logits = eval_ws_.output();
-  for (Eigen::Index j = 0; j < logits.cols(); ++j) actions[j] = sample(logits.col(j), evaluation_action_rng_);
+  for (Eigen::Index j = 0; j < logits.cols(); ++j) actions[j] = sample(logits.col(j), rng);
 }
 
 // ---- the `train --algo a2c` entry ----

@@ -44,7 +44,10 @@ class A2c {
   void step();
 
   // Actions sampled from the policy, one per column (the evaluation policy).
-  void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions);
+  void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions) {
+    act_for_evaluation(observations, actions, evaluation_action_rng_);
+  }
+  void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions, Rng& rng);
   Rng& evaluation_rng() { return evaluation_rng_; }
   // loss: mean critic squared error; entropy, kl: the policy after vs before each update, on its
   // states; the _last columns: the window's last update's.

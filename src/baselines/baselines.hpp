@@ -105,6 +105,7 @@ inline auto baseline_seconds(double seconds_per_step) {
 // every row_steps steps. `Agent` provides
 //   void step();                                     one environment step and its updates
 //   void act_for_evaluation(observations, actions);  the evaluation policy on a batch
+//   void act_for_evaluation(observations, actions, rng);  the same, its draws (if any) from rng
 //   Rng& evaluation_rng();                           resets of the evaluation episodes
 //   RunRow take_window();                            its UpdateWindow's row, then an empty window
 //   double training_reward() const;  long hidden_units() const;  long total_steps() const;
@@ -138,6 +139,11 @@ void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec&
       row.reward = agent.training_reward();
       row.eval_reward = evaluations ? eval_sum / evaluations : kNotApplicable;
       row.hidden = agent.hidden_units();
+      // The policy in force at the end of the row on the row's paired episodes (every algorithm).
+      row.eval_end = evaluate_at_row_end(spec.env_id, spec.eval_end_episodes, spec.seed, row.iteration,
+                                         [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions, Rng& rng) {
+                                           agent.act_for_evaluation(obs, actions, rng);
+                                         });
       log.add(row);
       eval_sum = 0;
       evaluations = 0;

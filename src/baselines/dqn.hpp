@@ -52,6 +52,9 @@ class Dqn {
 
   // Greedy actions of the online network, one per column (the evaluation policy).
   void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions);
+  void act_for_evaluation(const Eigen::Ref<const Eigen::MatrixXf>& observations, int* actions, Rng&) {
+    act_for_evaluation(observations, actions);  // greedy: no draws
+  }
   Rng& evaluation_rng() { return evaluation_rng_; }
   // loss: mean TD loss of the window's gradient steps (0 if none); loss_last: the last one's.
   RunRow take_window() { return window_.take(); }

@@ -49,7 +49,11 @@ po::options_description common_options(RunSpec& spec, std::string& config, std::
       ("env", po::value(&spec.env_id)->required(), envs.c_str())
       ("seed", po::value(&seed)->default_value("1"), "random seed of the run (an integer >= 0)")
       ("eval-episodes", po::value(&spec.eval_episodes)->default_value(10),
-       "fresh episodes per evaluation on a separate environment copy (0: no evaluation)")
+       "eval_reward: fresh episodes per evaluation on a separate environment copy, the algorithm's own "
+       "protocol (0: no evaluation)")
+      ("eval-end-episodes", po::value(&spec.eval_end_episodes)->default_value(RunSpec().eval_end_episodes),
+       "eval_end: fresh episodes at the end of every row for the policy then in force, their initial states "
+       "the same for every algorithm at a given seed and row (0: the column is nan)")
       ("out", po::value(&spec.out)->default_value(""), "results CSV (written when the run completes)")
       ("quiet", po::bool_switch(&spec.quiet), "no progress lines on stderr")
       ("restart-stale-checkpoint", po::bool_switch(&spec.restart_stale_checkpoint),
@@ -170,7 +174,13 @@ int train(int argc, char** argv) {
   if (!spec.out.empty() && !estimate && !print_settings) check_output_path("--out", spec.out, {config});
   spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
-  if (spec.eval_episodes < 0) throw ConfigError("--eval-episodes must be >= 0 (got " + std::to_string(spec.eval_episodes) + ")");
+  // Each evaluation episode holds an environment copy while the episodes run side by side.
+  constexpr int kMaxEvaluationEpisodes = 100000;
+  for (auto [name, value] : {std::pair<const char*, int>{"eval-episodes", spec.eval_episodes},
+                             {"eval-end-episodes", spec.eval_end_episodes}})
+    if (value < 0 || value > kMaxEvaluationEpisodes)
+      throw ConfigError(std::string("--") + name + " must be from 0 to " + std::to_string(kMaxEvaluationEpisodes) +
+                        " (got " + std::to_string(value) + ")");
   if (estimate) {
     std::printf("%.0f\n", std::ceil(algorithm.estimated_seconds(vm, spec)));
     return 0;

@@ -23,7 +23,8 @@ struct RunSpec {
   std::string algo;
   std::string env_id;
   std::uint64_t seed = 1;
-  int eval_episodes = 10;
+  int eval_episodes = 10;       // eval_reward: episodes per evaluation (the algorithm's own protocol)
+  int eval_end_episodes = 100;  // eval_end: paired episodes at the end of every row (one protocol for all)
   std::string out;     // results CSV; empty: no file
   bool quiet = false;  // no progress lines
   bool stop_with_parent = false;  // SIGTERM when the parent process ends (make's runs)

@@ -30,9 +30,10 @@ std::string csv_number(double x) {
   return buf;
 }
 
-std::string RunLog::header(RunSchema schema) {
-  const std::string columns = "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds";
-  return schema == RunSchema::baseline ? columns + ",loss_last,entropy_last,kl_last" : columns;
+std::string RunLog::header(RunSchema schema, bool with_eval_end) {
+  std::string columns = "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds";
+  if (schema == RunSchema::baseline) columns += ",loss_last,entropy_last,kl_last";
+  return with_eval_end ? columns + ",eval_end" : columns;
 }
 
 RunLog::RunLog(std::string path, std::string label, long total_rows, bool quiet, std::function<double(long)> row_cost,
@@ -83,7 +84,7 @@ void RunLog::add(const RunRow& row) {
   // episode has completed.)
   if (!std::isfinite(row.loss) || std::isinf(row.reward) || std::isinf(row.eval_reward) ||
       std::isinf(row.entropy) || std::isinf(row.kl) || std::isinf(row.loss_last) || std::isinf(row.entropy_last) ||
-      std::isinf(row.kl_last))
+      std::isinf(row.kl_last) || std::isinf(row.eval_end))
     throw Divergence(label_ + ": diverged at row " + std::to_string(row.iteration) + " (loss " +
                      std::to_string(row.loss) + ", reward " + std::to_string(row.reward) + ")");
   if (file_) {
@@ -94,7 +95,7 @@ void RunLog::add(const RunRow& row) {
     line += tail;
     if (schema_ == RunSchema::baseline)
       for (double x : {row.loss_last, row.entropy_last, row.kl_last}) line += "," + csv_number(x);
-    line += "\n";
+    line += "," + csv_number(row.eval_end) + "\n";
     file_->write(line);
     file_->flush();
     written_ += line;
@@ -102,8 +103,8 @@ void RunLog::add(const RunRow& row) {
   ++rows_;
   if (!quiet_) {
     const double eta = eta_seconds(seconds, row.iteration, total_rows_, row_cost_);
-    std::fprintf(stderr, "[%s] %ld/%ld steps %ld reward %.2f eval %.2f loss %.4g %.1fs ETA %s\n",
-                 label_.c_str(), row.iteration, total_rows_, row.steps, row.reward, row.eval_reward,
+    std::fprintf(stderr, "[%s] %ld/%ld steps %ld reward %.2f eval %.2f end %.2f loss %.4g %.1fs ETA %s\n",
+                 label_.c_str(), row.iteration, total_rows_, row.steps, row.reward, row.eval_reward, row.eval_end,
                  row.loss, seconds, duration(eta).c_str());
   }
 }

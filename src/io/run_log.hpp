@@ -4,6 +4,8 @@
 // pandas, gnuplot and spreadsheets read directly. The baselines' files have three more columns
 // after `seconds`: loss_last, entropy_last and kl_last, the values of the window's last update
 // (what rlberry logged and the paper plotted), beside the window means loss, entropy and kl.
+// Every file ends with `eval_end`, the one evaluation protocol of every algorithm
+// (src/common/evaluation.hpp); files written before it existed lack that last column.
 // Rows are written to a temporary beside FILE as they come (an OutputFile: every write checked)
 // and the file is renamed to FILE only when the run is complete, so a file under its final name
 // is always a finished run and an interrupted or failed run never overwrites a stored result.
@@ -33,11 +35,14 @@ struct RunRow {
   long hidden = 0;          // hidden units of the network
   // Baselines only: loss, entropy and kl of the window's last update (not written for MicaRL).
   double loss_last = kNotApplicable, entropy_last = kNotApplicable, kl_last = kNotApplicable;
+  // The policy in force at the end of the row on the row's 100 paired episodes (every algorithm).
+  double eval_end = kNotApplicable;
 };
 
-// The columns of a results file. MicaRL's nine (iteration, ..., hidden, seconds; the baselines'
-// files written before issue 9 have them too); the baselines', the same and then loss_last,
-// entropy_last, kl_last.
+// The columns of a results file. MicaRL's nine (iteration, ..., hidden, seconds; the oldest
+// baselines' files have them too); the baselines', the same and then loss_last, entropy_last,
+// kl_last. RunLog writes each with `eval_end` after them (`with_eval_end`); the strict reader
+// accepts the files stored before that column too.
 enum class RunSchema { micarl, baseline };
 
 // Thrown when a run produces NaN or Inf: the run stops and nothing is stored.
@@ -76,7 +81,7 @@ class RunLog {
   // Seconds left after `rows_done` of `total_rows` rows took `elapsed`, the rows to come weighed
   // by their cost relative to the rows done.
   static double eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost);
-  static std::string header(RunSchema schema = RunSchema::micarl);
+  static std::string header(RunSchema schema = RunSchema::micarl, bool with_eval_end = true);
 
  private:
   std::string path_, label_;

@@ -421,6 +421,11 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
                                       [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions) {
                                         agent.act(obs, actions, eval_rng);
                                       });
+    // The same policy on the row's paired episodes, the protocol every algorithm shares.
+    row.eval_end = evaluate_at_row_end(spec.env_id, spec.eval_end_episodes, spec.seed, i,
+                                       [&](const Eigen::Ref<const Eigen::MatrixXf>& obs, int* actions, Rng& rng) {
+                                         agent.act(obs, actions, rng);
+                                       });
     row.loss = r.loss;
     row.entropy = r.entropy;
     row.kl = r.kl;

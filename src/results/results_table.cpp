@@ -47,12 +47,13 @@ std::string joined(const std::vector<std::string>& columns) {
 // The headers a file of this kind may have, each with what it is.
 std::vector<std::pair<std::string, std::string>> accepted_headers(ResultsKind kind) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (auto [schema, what] : {std::pair<RunSchema, const char*>{RunSchema::micarl, "MicaRL's (and the old baselines')"},
-                              {RunSchema::baseline, "the baselines'"}}) {
-    std::vector<std::string> columns = split_csv_line(RunLog::header(schema));
-    if (kind == ResultsKind::mean) columns = mean_columns(columns);
-    out.emplace_back(joined(columns), what);
-  }
+  for (bool with_eval_end : {true, false})
+    for (auto [schema, what] : {std::pair<RunSchema, const char*>{RunSchema::micarl, "MicaRL's (and the oldest baselines')"},
+                                {RunSchema::baseline, "the baselines'"}}) {
+      std::vector<std::string> columns = split_csv_line(RunLog::header(schema, with_eval_end));
+      if (kind == ResultsKind::mean) columns = mean_columns(columns);
+      out.emplace_back(joined(columns), std::string(what) + (with_eval_end ? "" : " without eval_end"));
+    }
   return out;
 }
 
@@ -154,9 +155,18 @@ std::vector<std::string> mean_columns(const std::vector<std::string>& run_column
 ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
   if (runs.empty()) throw ResultsFileError("no results files to average");
   const ResultsTable& first = runs.front();
+  // The columns averaged: the first run's, less `eval_end` when some run was stored before that
+  // column existed (the runs are then averaged over the columns they share, in the same order).
+  auto without_eval_end = [](std::vector<std::string> columns) {
+    if (!columns.empty() && columns.back() == "eval_end") columns.pop_back();
+    return columns;
+  };
+  std::vector<std::string> columns = first.columns;
+  for (const auto& run : runs)
+    if (run.columns.empty() || run.columns.back() != "eval_end") columns = without_eval_end(columns);
   for (const auto& run : runs) {
     // A baseline run written before the _last columns cannot be averaged with a newer one.
-    if (run.columns != first.columns)
+    if (run.columns != columns && without_eval_end(run.columns) != columns)
       throw ResultsFileError(run.path + ": its columns '" + joined(run.columns) + "' differ from those of " + first.path +
                              " '" + joined(first.columns) + "': runs with other columns cannot be averaged (run the "
                              "older ones again)");
@@ -168,9 +178,9 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
   ResultsTable out;
   out.path = "mean of " + std::to_string(runs.size()) + " runs";
   const int iteration = first.column("iteration"), steps = first.column("steps");
-  out.columns = mean_columns(first.columns);
-  std::vector<int> measured;  // in the order of mean_columns()
-  for (size_t k = 0; k < first.columns.size(); ++k)
+  out.columns = mean_columns(columns);
+  std::vector<int> measured;  // in the order of mean_columns(); the same index in every run
+  for (size_t k = 0; k < columns.size(); ++k)
     if (static_cast<int>(k) != iteration && static_cast<int>(k) != steps) measured.push_back(static_cast<int>(k));
   for (size_t r = 0; r < first.rows.size(); ++r) {
     std::vector<double> row = {first.rows[r][iteration], first.rows[r][steps]};
