@@ -57,7 +57,8 @@ help:
 	@echo "make runs          only the runs (results/runs/CONFIG/seedK.csv); stored runs are kept"
 	@echo "make figures       every figure as PNG and PDF, drawn from what is stored (seconds, no training)"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 2); also figure-4env (Fig. 3), figure-n (Fig. 4),"
-	@echo "                   figure-final (each seed's final reward, IQM and interval); BAND=ci shades the interval"
+	@echo "                   figure-final (each seed's final reward, IQM and interval), figure-seeds (each seed's"
+	@echo "                   curve, FIGURE_SEEDS=10 for ten), figure-grid (the grid's heatmaps); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 5 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
@@ -155,7 +156,12 @@ RESULTS    = results
 CONFIG_DIR = configs
 MICARL     = $(BUILD)/micarl
 
+# The paper's five seeds (the figures' means, the ablations), and five more that `make runs` adds to
+# the paper's configurations for the claims report's ten-seed verdicts: seeds 6-10, fixed before
+# any of them was run. FIGURE_SEEDS: how many seeds figure-seeds draws (5, or 10 once stored).
 SEEDS  := 1 2 3 4 5
+MORE_SEEDS := 6 7 8 9 10
+FIGURE_SEEDS := 5
 ENVS   := CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0
 # The paper's best MicaRL setting per environment (Sec. 5).
 BEST_CartPole-v1    := n10-eta0.1
@@ -166,7 +172,7 @@ ETA_OF = $(lastword $(subst -, ,$(BEST_$(1))))
 
 MAIN_CONFIGS := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e) dqn-$e a2c-$e)
 N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,10 20 50,micarl-$e-n$n-$(call ETA_OF,$e)))
-runs_of = $(foreach c,$(1),$(foreach s,$(SEEDS),$(RESULTS)/runs/$c/seed$s.csv))
+runs_of = $(foreach c,$(1),$(foreach s,$(or $(2),$(SEEDS)),$(RESULTS)/runs/$c/seed$s.csv))
 means_of = $(foreach c,$(1),$(RESULTS)/mean/$c.csv)
 
 .PHONY: reproduce runs sweep figures figure-zoom figure-4env figure-n claims
@@ -188,7 +194,7 @@ reproduce: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) sweep
 	@$(MAKE) --no-print-directory claims
 
-PAPER_RUNS = $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)))
+PAPER_RUNS = $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS))) $(call runs_of,$(sort $(MAIN_CONFIGS) $(N_CONFIGS)),$(MORE_SEEDS))
 runs:
 	$(call planned,make runs,$(PAPER_RUNS))
 
@@ -288,12 +294,13 @@ check-report: deps
 # BAND=ci shades the 95% bootstrap interval of the mean instead of the paper's +-1 std, into
 # figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
-FIGURES := zoom 4env n final
+FIGURES := zoom 4env n final seeds grid
 FIGURE_CONFIGS_zoom := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_4env := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_n    := $(N_CONFIGS)
 GNUPLOT_VARS = best_cartpole='$(BEST_CartPole-v1)'; best_acrobot='$(BEST_Acrobot-v1)'; \
-  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'
+  best_pendulum='$(BEST_Pendulum-v1)'; best_mountaincar='$(BEST_MountainCar-v0)'; band='$(BAND)'; \
+  seeds=$(FIGURE_SEEDS); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values

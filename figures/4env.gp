@@ -11,12 +11,12 @@
 # has only the row mean: it is drawn instead, and the key says so ("row mean").
 load "figures/common.gp"
 eval terminal("4env", 1600, 1400, 9)
-set multiplot layout 4,4 title "mean over seeds; ".band_words
+set multiplot layout 4,4 title "mean over seeds; ".band_words.log_band_words scale 1,0.98
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum." ".best_mountaincar
 # A baseline's column for NAME: NAME_last when its mean file has it, else NAME; and its key.
 last_or_mean(config, name) = has_column(config, name."_last_mean") ? name."_last" : name
-key(algo, column) = algo.(strstrt(column, "_last") ? ", last update per row" : ", row mean (no ".column."_last)")
+key(algo, column) = algo.(strstrt(column, "_last") ? ", last update" : ", row mean (no ".column."_last)")
 do for [k = 1:4] {
   env = word(envs, k)
   m = "micarl-".env."-".word(bests, k)
@@ -38,8 +38,11 @@ do for [k = 1:4] {
        NaN with lines lw 2 lc rgb color_a2c title not_run("a2c-".env, "A2C")
   set title env." - loss"
   set logscale y
-  plot mean(m) using (million_steps(0)):(mid("loss")) with lines lw 2 lc rgb color_micarl title "MicaRL", \
+  plot mean(m) using (million_steps(0)):(lo_log("loss")):(hi("loss")) with filledcurves lc rgb color_micarl notitle, \
+       mean(m) using (million_steps(0)):(mid("loss")) with lines lw 2 lc rgb color_micarl title "MicaRL", \
+       mean("dqn-".env) using (million_steps(0)):(lo_log(dqn_loss)):(hi(dqn_loss)) with filledcurves lc rgb color_dqn notitle, \
        mean("dqn-".env) using (million_steps(0)):(mid(dqn_loss)) with lines lw 2 lc rgb color_dqn title key("DQN", dqn_loss), \
+       mean("a2c-".env) using (million_steps(0)):(lo_log(a2c_loss)):(hi(a2c_loss)) with filledcurves lc rgb color_a2c notitle, \
        mean("a2c-".env) using (million_steps(0)):(mid(a2c_loss)) with lines lw 2 lc rgb color_a2c title key("A2C", a2c_loss)
   set title env." - normalised entropy"
   unset logscale y
@@ -51,7 +54,9 @@ do for [k = 1:4] {
   set title env." - KL(new || old)"
   set logscale y
   set yrange [*:*]
-  plot mean(m) using (million_steps(0)):(mid("kl")) with lines lw 2 lc rgb color_micarl title "MicaRL", \
+  plot mean(m) using (million_steps(0)):(lo_log("kl")):(hi("kl")) with filledcurves lc rgb color_micarl notitle, \
+       mean(m) using (million_steps(0)):(mid("kl")) with lines lw 2 lc rgb color_micarl title "MicaRL", \
+       mean("a2c-".env) using (million_steps(0)):(lo_log(a2c_kl)):(hi(a2c_kl)) with filledcurves lc rgb color_a2c notitle, \
        mean("a2c-".env) using (million_steps(0)):(mid(a2c_kl)) with lines lw 2 lc rgb color_a2c title key("A2C", a2c_kl)
 }
 unset multiplot

@@ -4,7 +4,8 @@
 set datafile separator ","
 set datafile columnheaders
 set grid lc rgb "#dddddd"
-set key top left Left reverse samplen 2 box opaque
+# Keys above each panel, outside the plot area, so that no key hides a curve.
+set key outside top center horizontal Left reverse samplen 2 nobox
 set xlabel "environment steps (millions)"
 set xrange [0:1]
 set xtics 0.25
@@ -36,15 +37,22 @@ if (band ne "std" && band ne "ci") print "band must be std or ci, not ".band; ex
 band_suffix = band eq "ci" ? "-ci" : ""
 band_words = band eq "ci" ? "shaded: 95% bootstrap interval of the mean" : "shaded: +-1 std over seeds"
 # fmt = "png" (the default) or "pdf": `eval terminal(NAME, WIDTH, HEIGHT, POINTS)` sets the
-# terminal and figures/NAME.png (pixels, a POINTS-point font) or figures/NAME.pdf (vector, the
-# same layout at 150 pixels an inch).
+# terminal and figures/NAME.png (WIDTH x HEIGHT pixels, a POINTS-point font) or figures/NAME.pdf
+# (vector, the same proportions, as wide as the article's text, pdf_width inches, so that it is
+# printed at its own size: every text in it is pdf_points, 7-point type at the least).
 if (!exists("fmt")) fmt = "png"
+pdf_width = 6.6
+pdf_points = 7
 terminal(name, w, h, points) = fmt eq "pdf" \
   ? sprintf("set terminal pdfcairo size %.2fin,%.2fin font 'Sans,%g' noenhanced; set output 'figures/%s%s.pdf'", \
-            w / 150.0, h / 150.0, points * 0.6, name, band_suffix) \
+            pdf_width, pdf_width * h / w, pdf_points, name, band_suffix) \
   : sprintf("set terminal pngcairo size %d,%d font 'Sans,%g' noenhanced; set output 'figures/%s%s.png'", \
             w, h, points, name, band_suffix)
 lo(name) = band eq "ci" ? column(name."_ci_low") : column(name."_mean") - column(name."_std")
 hi(name) = band eq "ci" ? column(name."_ci_high") : column(name."_mean") + column(name."_std")
 mid(name) = column(name."_mean")
+# On a log axis the band's lower edge is clipped at 1/100 of the mean where mean - std is not
+# positive (a log axis has no zero); the figures that use it say so.
+lo_log(name) = lo(name) > 0 ? lo(name) : mid(name) / 100.0
+log_band_words = band eq "std" ? " (on log axes clipped at mean/100)" : ""
 million_steps(dummy) = column("steps") / 1e6

@@ -4,7 +4,7 @@
 # of the mean: common.gp).
 load "figures/common.gp"
 eval terminal("zoom", 1500, 420, 10)
-set multiplot layout 1,3 title "mean over seeds; ".band_words
+set multiplot layout 1,3 title "mean over seeds; ".band_words scale 1,0.95
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1"
 bests = best_cartpole." ".best_acrobot." ".best_pendulum
 ylow = "300 -200 -600"
