@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "results/seed_statistics.hpp"
@@ -42,10 +44,14 @@ TEST_CASE("constant seeds give a zero-width interval at the constant") {
 
 TEST_CASE("two seeds: the bootstrap mean is one of them or their midpoint, so the interval is both") {
   // P(mean* = 0) = 1/4, P(0.5) = 1/2, P(1) = 1/4: the 2.5% and 97.5% quantiles are 0 and 1.
+  const Interval i = bootstrap_mean_interval({0, 1});
+  CHECK(i.low == 0);
+  CHECK(i.high == 1);
+  CHECK(summarize_seeds({0, 1}).median == 0.5);
+  // The t interval of two seeds is far wider: 0.5 +- t_{1, 0.975} * 0.7071 / sqrt(2) = 0.5 +- 6.353.
   const SeedSummary s = summarize_seeds({0, 1});
-  CHECK(s.mean_interval.low == 0);
-  CHECK(s.mean_interval.high == 1);
-  CHECK(s.median == 0.5);
+  CHECK(s.mean_interval.low == doctest::Approx(0.5 - 12.706204736 * 0.5));
+  CHECK(s.mean_interval.high == doctest::Approx(0.5 + 12.706204736 * 0.5));
 }
 
 TEST_CASE("five seeds: the interval matches the exact bootstrap distribution, and is the same every time") {
@@ -59,17 +65,25 @@ TEST_CASE("five seeds: the interval matches the exact bootstrap distribution, an
   }
   std::sort(means.begin(), means.end());
   const double low = quantile_of_sorted(means, 0.025), high = quantile_of_sorted(means, 0.975);
-  const SeedSummary s = summarize_seeds(x);
+  const Interval s = bootstrap_mean_interval(x);
   // 10 000 resamples: the Monte Carlo quantiles are within one step (0.2) of the exact ones.
-  CHECK(std::fabs(s.mean_interval.low - low) <= 0.2 + 1e-12);
-  CHECK(std::fabs(s.mean_interval.high - high) <= 0.2 + 1e-12);
-  CHECK(s.mean_interval.low < s.mean);
-  CHECK(s.mean_interval.high > s.mean);
+  CHECK(std::fabs(s.low - low) <= 0.2 + 1e-12);
+  CHECK(std::fabs(s.high - high) <= 0.2 + 1e-12);
+  CHECK(s.low < 4);
+  CHECK(s.high > 4);
   // Its own stream: the same inputs give the same interval, whatever ran in between.
-  summarize_seeds({5, 6, 9});
-  const SeedSummary again = summarize_seeds(x);
-  CHECK(again.mean_interval.low == s.mean_interval.low);
-  CHECK(again.mean_interval.high == s.mean_interval.high);
+  bootstrap_mean_interval({5, 6, 9});
+  const Interval again = bootstrap_mean_interval(x);
+  CHECK(again.low == s.low);
+  CHECK(again.high == s.high);
+  // The expanded interval takes the same resamples at the 0.095% and 99.905% points: wider, and
+  // within one step of the exact quantiles there too.
+  const double tail = expanded_tail(5);
+  const Interval e = expanded_bootstrap_interval({5}, [&](const SeedDraw& d) { return mean_of(pick(x, d[0])); });
+  CHECK(std::fabs(e.low - quantile_of_sorted(means, tail)) <= 0.2 + 1e-12);
+  CHECK(std::fabs(e.high - quantile_of_sorted(means, 1 - tail)) <= 0.2 + 1e-12);
+  CHECK(e.low <= s.low);
+  CHECK(e.high >= s.high);
 }
 
 TEST_CASE("probability of improvement counts pairs, ties one half") {
@@ -99,4 +113,105 @@ TEST_CASE("the stratified bootstrap resamples each group within itself") {
   CHECK(i.high == 1);
   CHECK_THROWS(bootstrap_interval({0}, [](const SeedDraw&) { return 0.0; }));
   CHECK_THROWS(bootstrap_interval({2}, [](const SeedDraw&) { return NAN; }));
+}
+
+TEST_CASE("Student-t quantiles against the tables, and the t CDF inverts them") {
+  // Tabulated values (e.g. NIST/SEMATECH e-Handbook, Table 1.3.6.7.2), to the digits given.
+  CHECK(student_t_quantile(0.975, 1) == doctest::Approx(12.706204736).epsilon(1e-9));
+  CHECK(student_t_quantile(0.975, 2) == doctest::Approx(4.302652730).epsilon(1e-9));
+  CHECK(student_t_quantile(0.975, 4) == doctest::Approx(2.776445105).epsilon(1e-9));
+  CHECK(student_t_quantile(0.975, 9) == doctest::Approx(2.262157163).epsilon(1e-9));
+  CHECK(student_t_quantile(0.975, 30) == doctest::Approx(2.042272456).epsilon(1e-9));
+  CHECK(student_t_quantile(0.995, 4) == doctest::Approx(4.604094871).epsilon(1e-9));
+  CHECK(student_t_quantile(0.95, 10) == doctest::Approx(1.812461123).epsilon(1e-9));
+  CHECK(student_t_quantile(0.9995, 1) == doctest::Approx(636.6192487).epsilon(1e-8));
+  CHECK(student_t_quantile(0.025, 4) == doctest::Approx(-2.776445105).epsilon(1e-9));
+  CHECK(student_t_quantile(0.5, 3) == 0);
+  CHECK(student_t_quantile(0.975, 1e7) == doctest::Approx(1.959963985).epsilon(1e-6));
+  CHECK(student_t_quantile(0.975, INFINITY) == doctest::Approx(1.959963985).epsilon(1e-9));
+  // Welch's fractional degrees of freedom lie between the integers' quantiles.
+  const double q = student_t_quantile(0.975, 4.5);
+  CHECK(q < student_t_quantile(0.975, 4));
+  CHECK(q > student_t_quantile(0.975, 5));
+  for (double df : {1.0, 2.5, 4.0, 9.0, 100.0})
+    for (double p : {0.6, 0.9, 0.975, 0.999}) CHECK(student_t_cdf(student_t_quantile(p, df), df) == doctest::Approx(p).epsilon(1e-12));
+  CHECK(student_t_cdf(0, 4) == 0.5);
+  CHECK(student_t_cdf(1, 1) == doctest::Approx(0.75));  // Cauchy: 1/2 + atan(1)/pi
+  CHECK_THROWS(student_t_quantile(1, 4));
+  CHECK_THROWS(student_t_quantile(0.5, 0));
+}
+
+TEST_CASE("the incomplete beta function and its inverse, by hand") {
+  CHECK(incomplete_beta(2, 3, 0.5) == doctest::Approx(11.0 / 16));  // sum_{j>=2} C(4, j) / 16
+  CHECK(incomplete_beta(1, 1, 0.3) == doctest::Approx(0.3));        // the uniform
+  CHECK(incomplete_beta(5, 1, 0.9) == doctest::Approx(std::pow(0.9, 5)));
+  CHECK(incomplete_beta(2, 3, 0) == 0);
+  CHECK(incomplete_beta(2, 3, 1) == 1);
+  CHECK(beta_quantile(11.0 / 16, 2, 3) == doctest::Approx(0.5).epsilon(1e-12));
+  CHECK(beta_quantile(0.025, 5, 1) == doctest::Approx(std::pow(0.025, 0.2)).epsilon(1e-12));
+}
+
+TEST_CASE("Clopper-Pearson intervals against known values") {
+  // R: binom.test(k, n)$conf.int.
+  const Interval two_of_five = clopper_pearson(2, 5);
+  CHECK(two_of_five.low == doctest::Approx(0.05274495).epsilon(1e-7));
+  CHECK(two_of_five.high == doctest::Approx(0.85336720).epsilon(1e-7));
+  const Interval none = clopper_pearson(0, 5), all = clopper_pearson(5, 5);
+  CHECK(none.low == 0);
+  CHECK(none.high == doctest::Approx(1 - std::pow(0.025, 0.2)).epsilon(1e-10));  // 0.5218
+  CHECK(all.low == doctest::Approx(std::pow(0.025, 0.2)).epsilon(1e-10));         // 0.4782
+  CHECK(all.high == 1);
+  const Interval half = clopper_pearson(5, 10);
+  CHECK(half.low == doctest::Approx(0.1870860).epsilon(1e-6));
+  CHECK(half.high == doctest::Approx(0.8129140).epsilon(1e-6));
+  const Interval one = clopper_pearson(1, 10);
+  CHECK(one.low == doctest::Approx(0.002528579).epsilon(1e-6));
+  CHECK(one.high == doctest::Approx(0.4450161).epsilon(1e-6));
+  // All of 6 seeds: the first number of seeds whose exact interval clears one half.
+  CHECK(clopper_pearson(6, 6).low > 0.5);
+  CHECK_THROWS(clopper_pearson(6, 5));
+}
+
+TEST_CASE("t and Welch intervals by hand") {
+  // 1..5: mean 3, s = sqrt(2.5), half-width 2.776445105 * sqrt(2.5 / 5).
+  const Interval t = t_interval({1, 2, 3, 4, 5});
+  CHECK(t.low == doctest::Approx(3 - 2.776445105 * std::sqrt(0.5)));
+  CHECK(t.high == doctest::Approx(3 + 2.776445105 * std::sqrt(0.5)));
+  // Equal variances and sizes: Welch's df is 2 (n - 1) = 8, its interval the pooled one.
+  CHECK(welch_df(2.5, 5, 2.5, 5) == doctest::Approx(8));
+  const Interval w = welch_interval({1, 2, 3, 4, 5}, {11, 12, 13, 14, 15});
+  CHECK(w.low == doctest::Approx(-10 - student_t_quantile(0.975, 8) * 1.0));
+  CHECK(w.high == doctest::Approx(-10 + student_t_quantile(0.975, 8) * 1.0));
+  // One constant group: the other's variance alone, its n - 1 degrees of freedom.
+  CHECK(welch_df(2.5, 5, 0, 5) == doctest::Approx(4));
+  CHECK(expanded_tail(5) == doctest::Approx(0.0009541005526).epsilon(1e-8));
+  CHECK_THROWS(t_interval({1}));
+}
+
+TEST_CASE("coverage at five seeds: the t interval covers a normal mean at least 93% of the time") {
+  const CoverageStudy study = coverage_study();  // 4 000 trials, fixed stream
+  CHECK(study.trials == 4000);
+  CHECK(study.seeds == 5);
+  std::string shown;
+  auto coverage = [&](const std::string& population, const std::string& method) {
+    for (const auto& r : study.rows)
+      if (r.population.rfind(population, 0) == 0 && r.method.rfind(method, 0) == 0) return r.coverage;
+    FAIL("no row " << population << " / " << method);
+    return 0.0;
+  };
+  for (const auto& r : study.rows) {
+    if (std::isnan(r.coverage)) continue;  // Clopper-Pearson: the two-point population only
+    char line[200];
+    std::snprintf(line, sizeof line, "coverage: %-45s %-55s %.1f%%", r.population.c_str(), r.method.c_str(), 100 * r.coverage);
+    MESSAGE(line);
+  }
+  CHECK(coverage("normal", "Student t, mean") >= 0.93);
+  CHECK(coverage("normal", "Welch") >= 0.93);
+  CHECK(coverage("two-point", "Clopper-Pearson") >= 0.95);  // exact: never below the level
+  // The old percentile interval under-covers at five seeds, the expanded one less so.
+  CHECK(coverage("normal", "percentile bootstrap") < 0.9);
+  CHECK(coverage("normal", "expanded percentile bootstrap, mean") > coverage("normal", "percentile bootstrap (the old interval), mean"));
+  // A smaller study from the same stream starts with the same samples: its figures are its own,
+  // but fixed (REPRODUCE.md quotes the full study's, regenerated by `micarl claims`).
+  CHECK(coverage_markdown(coverage_study(50, 5, 200)) == coverage_markdown(coverage_study(50, 5, 200)));
 }

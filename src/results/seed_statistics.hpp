@@ -1,16 +1,27 @@
-// Statistics over the few seeds of a configuration, as reviewers now ask for them (Agarwal et
-// al., NeurIPS 2021, "Deep RL at the edge of the statistical precipice"; its library rliable):
-// mean, median and interquartile mean of the seeds' values, percentile bootstrap intervals, and
-// the probability of improvement P(X > Y) of one configuration over another.
+// Statistics over the few seeds of a configuration: mean, median and interquartile mean of the
+// seeds' values (Agarwal et al., NeurIPS 2021, and its library rliable), their intervals, and the
+// probability of improvement P(X > Y) of one configuration over another.
+//
+// Five seeds are few, and an interval must still cover at five. So:
+//   - a mean has the Student-t interval, a difference of two means Welch's (t_interval,
+//     welch_interval; student_t_quantile is written here, no dependency);
+//   - a share of seeds (k of n pass a line) has the exact Clopper-Pearson interval;
+//   - any other statistic (a ratio, a spread, a minimum, the IQM, P(X > Y)) has the expanded
+//     percentile bootstrap (Hesterberg 2015, "What teachers should know about the bootstrap",
+//     Sec. 5.2): the percentile interval taken at the tail alpha'/2 = Phi(-sqrt(n/(n-1)) t_{n-1,
+//     1-alpha/2}) instead of alpha/2, which corrects the percentile interval's narrowness by the
+//     factor a t interval has over a normal one (n: the smallest group). It still under-covers at
+//     five seeds, less than the plain percentile interval (`coverage_study` measures both).
 //
 // The bootstrap resamples seeds with replacement, separately within each configuration (a
 // stratified bootstrap: a comparison of X and Y resamples X's seeds and Y's seeds), recomputes
-// the statistic on each resample, and takes the 2.5% and 97.5% quantiles of those values. Its
-// random stream is its own and starts afresh at every interval: the same inputs always give the
-// same interval, whatever was computed before.
+// the statistic on each resample, and takes quantiles of those values. Its random stream is its
+// own and starts afresh at every interval: the same inputs always give the same interval,
+// whatever was computed before.
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace micarl {
@@ -40,9 +51,64 @@ using SeedDraw = std::vector<std::vector<int>>;
 Interval bootstrap_interval(const std::vector<int>& sizes, const std::function<double(const SeedDraw&)>& statistic,
                             int resamples = kBootstrapResamples, double level = 0.95);
 
-// bootstrap_interval of the mean of `values`, without a copy per resample (the figures' shading
-// needs one per row and column).
+// bootstrap_interval of the mean of `values`, without a copy per resample (the plain percentile
+// interval: kept for contrast, and for results_table's mean files).
 Interval bootstrap_mean_interval(const std::vector<double>& values, int resamples = kBootstrapResamples);
+
+// ---------------------------------------------------------------------------------------------
+// Distributions.
+
+double normal_cdf(double x);
+// I_x(a, b), the regularized incomplete beta function (a, b > 0, x in [0, 1]).
+double incomplete_beta(double a, double b, double x);
+// Its inverse in x: the p-quantile of Beta(a, b), p in [0, 1].
+double beta_quantile(double p, double a, double b);
+// Student's t with `df` > 0 degrees of freedom (df may be fractional, as Welch's).
+double student_t_cdf(double t, double df);
+double student_t_quantile(double p, double df);  // p in (0, 1)
+
+// ---------------------------------------------------------------------------------------------
+// Intervals that cover at five seeds.
+
+// The Student-t interval of the mean: mean +- t_{n-1, (1+level)/2} s / sqrt(n) (n >= 2).
+Interval t_interval(const std::vector<double>& x, double level = 0.95);
+// Welch's interval of mean(x) - mean(y), with the Welch-Satterthwaite degrees of freedom (each
+// of x, y at least 2 values). Both samples constant: the zero-width interval at the difference.
+Interval welch_interval(const std::vector<double>& x, const std::vector<double>& y, double level = 0.95);
+double welch_df(double var_x, double n_x, double var_y, double n_y);
+// The sample variance (n - 1 in the denominator).
+double sample_variance(const std::vector<double>& x);
+// The exact Clopper-Pearson interval of a share: `passes` of `n` (0 <= passes <= n, n >= 1).
+Interval clopper_pearson(int passes, int n, double level = 0.95);
+// The tail of the expanded percentile bootstrap for a sample of n (n >= 2): Phi(-sqrt(n/(n-1))
+// t_{n-1, (1+level)/2}); 0.00095 for n = 5 at level 0.95 (against 0.025 for the plain one).
+double expanded_tail(int n, double level = 0.95);
+// The expanded percentile bootstrap interval of `statistic` (the smallest group's size sets the
+// tail); otherwise as bootstrap_interval.
+Interval expanded_bootstrap_interval(const std::vector<int>& sizes, const std::function<double(const SeedDraw&)>& statistic,
+                                     int resamples = kBootstrapResamples, double level = 0.95);
+
+// ---------------------------------------------------------------------------------------------
+// How often each interval covers the truth at a few seeds: `trials` samples of `seeds` values
+// from each population (normal, lognormal, two-point), from a fixed stream.
+
+struct CoverageRow {
+  std::string population;  // "normal(0, 1)", ...
+  std::string method;      // "Student t (mean)", ...
+  double coverage = 0;     // share of the trials whose interval holds the true value
+};
+struct CoverageStudy {
+  int trials = 0, seeds = 0, resamples = 0;
+  std::vector<CoverageRow> rows;
+};
+constexpr int kCoverageTrials = 4000;
+constexpr int kCoverageResamples = 2000;  // per bootstrap interval of the study (the checks: 10 000)
+constexpr std::uint64_t kCoverageSeed = 20261217;
+CoverageStudy coverage_study(int trials = kCoverageTrials, int seeds = 5, int resamples = kCoverageResamples,
+                             std::uint64_t seed = kCoverageSeed);
+// The study as a Markdown table (a row per method, a column per population) and its one-line
+// legend.
+std::string coverage_markdown(const CoverageStudy& study);
 
 // The identity draw: every group's seeds once, in order (the statistic's own estimate).
 SeedDraw all_seeds(const std::vector<int>& sizes);
@@ -54,16 +120,16 @@ std::vector<double> pick(const std::vector<double>& values, const std::vector<in
 struct SeedSummary {
   std::vector<double> values;  // one per seed
   double mean = 0, median = 0, iqm = 0;
-  Interval mean_interval;  // bootstrap interval of the mean
-  Interval iqm_interval;   // and of the IQM (what rliable draws)
+  Interval mean_interval;  // Student-t interval of the mean
+  Interval iqm_interval;   // expanded percentile bootstrap interval of the IQM (what rliable draws)
 };
 SeedSummary summarize_seeds(const std::vector<double>& values);
 
 // P(X > Y): the probability that a seed of X beats a seed of Y, ties counting one half.
 double probability_of_improvement(const std::vector<double>& x, const std::vector<double>& y);
 
-// Two configurations compared: mean(X) - mean(Y) and P(X > Y), each with its stratified
-// bootstrap interval.
+// Two configurations compared: mean(X) - mean(Y) with Welch's interval, and P(X > Y) with its
+// expanded percentile (stratified) bootstrap interval.
 struct Comparison {
   double difference = 0;
   Interval difference_interval;
