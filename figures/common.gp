@@ -29,12 +29,12 @@ color_n10 = "#9467bd"; color_n20 = "#ff7f0e"; color_n50 = "#1f77b4"
 micarl_reward = "reward"
 baseline_reward = "eval_reward"
 # The shaded band: band = "std" (the default, as the paper: mean +-1 standard deviation over
-# the seeds) or "ci" (the 95% bootstrap interval of the mean over the seeds; `make figures
+# the seeds) or "ci" (the 95% Student-t interval of the mean over the seeds; `make figures
 # BAND=ci` draws figures/NAME-ci.png). band_words says which, in each figure's key.
 if (!exists("band")) band = "std"
 if (band ne "std" && band ne "ci") print "band must be std or ci, not ".band; exit status 2
 band_suffix = band eq "ci" ? "-ci" : ""
-band_words = band eq "ci" ? "shaded: 95% bootstrap interval of the mean" : "shaded: +-1 std over seeds"
+band_words = band eq "ci" ? "shaded: 95% t interval of the mean" : "shaded: +-1 std over seeds"
 # fmt = "png" (the default) or "pdf": `eval terminal(NAME, WIDTH, HEIGHT, POINTS)` sets the
 # terminal and figures/NAME.png (pixels, a POINTS-point font) or figures/NAME.pdf (vector, the
 # same layout at 150 pixels an inch).

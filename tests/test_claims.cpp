@@ -8,6 +8,7 @@
 
 #include "results/claims.hpp"
 #include "io/run_log.hpp"
+#include "results/seed_statistics.hpp"
 
 using namespace micarl;
 namespace fs = std::filesystem;
@@ -58,7 +59,11 @@ TEST_CASE("claim C1 holds for a curve that reaches 500 and stays, fails for one 
   CHECK(find(checks, "Bellman residual falls").verdict == "holds");
   CHECK(find(checks, "KL between successive").verdict == "holds");
   CHECK(find(checks, "entropy stays high").verdict == "holds");
-  CHECK(find(checks, "DQN reaches 500 at times").verdict == "holds");
+  CHECK(find(checks, "the phase before MicaRL reaches 500 is brief (its training").verdict == "holds");  // 150 000 steps
+  CHECK(find(checks, "the phase before MicaRL reaches 500 is brief (its training").measured.find("steps to 475 1.5e+05") == 0);
+  // 5 of 5 seeds fall back: the exact interval [0.478, 1] still holds one half; 6 of 6 would not.
+  CHECK(find(checks, "DQN reaches 500 at times").verdict ==
+        "inconclusive at 5 seeds (6 seeds would decide it, if the share stays 1)");
   CHECK(find(checks, "A2C reaches 500 at times").verdict == "not run");
   CHECK(find(checks, "A2C reaches 500 at times").measured.find("a2c-CartPole-v1/seed{1,2,3,4,5}.csv") != std::string::npos);
   CHECK(find(checks, "more sensitive to eta").verdict == "not run");
@@ -67,23 +72,61 @@ TEST_CASE("claim C1 holds for a curve that reaches 500 and stays, fails for one 
   write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int row, int) { return row < 50 ? 500.0 : 300.0; }, 0.5, 0.2);
   checks = evaluate_claims(inputs(root));
   CHECK(find(checks, "reaches 500 after a brief phase").verdict == "does not hold");
+  CHECK(find(checks, "the phase before MicaRL reaches 500 is brief").verdict == "holds");  // at once
   CHECK(find(checks, "Bellman residual falls").verdict == "does not hold");
   CHECK(find(checks, "entropy stays high").verdict == "does not hold");
   fs::remove_all(root);
 }
 
-TEST_CASE("claim C3: a flat -200 MicaRL with uniform policy holds; a learning DQN holds") {
+TEST_CASE("claim C3 counts seeds: a share with its exact interval holds, does not hold or is inconclusive, at 5 and 10 seeds") {
   const std::string root = "build/test_claims_b";
   fs::remove_all(root);
-  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -200.0; }, 1e-4, 0.99);
-  write_runs(root, "dqn-MountainCar-v0", [](int row, int) { return row < 30 ? -200.0 : -130.0; });
-  write_runs(root, "a2c-MountainCar-v0", [](int, int) { return -150.0; });
+  // Ten seeds each: MicaRL flat at -200 with a uniform policy, DQN learning on every seed, A2C
+  // learning on every seed too (so "A2C learns nothing" fails), MicaRL --envs 1 learning on
+  // seeds 1-5 only (half of ten).
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -200.0; }, 1e-4, 0.99, 1e-4, 10);
+  write_runs(root, "dqn-MountainCar-v0", [](int row, int) { return row < 30 ? -200.0 : -130.0; }, 1e-3, 0.65, 1e-4, 10);
+  write_runs(root, "a2c-MountainCar-v0", [](int, int) { return -150.0; }, 1e-3, 0.65, 1e-4, 10);
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1-envs1", [](int row, int seed) { return seed <= 5 && row > 50 ? -120.0 : -200.0; },
+             1e-4, 0.99, 1e-4, 10);
   const auto checks = evaluate_claims(inputs(root));
-  CHECK(find(checks, "MountainCar: MicaRL learns nothing").verdict == "holds");
-  CHECK(find(checks, "MountainCar: DQN does learn").verdict == "holds");
-  CHECK(find(checks, "MountainCar: A2C learns nothing").verdict == "does not hold");
+  const ClaimCheck& nothing = find(checks, "MountainCar: MicaRL learns nothing");
+  // 5 of 5: [0.478, 1] straddles 1/2; 10 of 10: [0.692, 1] clears it.
+  CHECK(nothing.verdict == "inconclusive at 5 seeds (6 seeds would decide it, if the share stays 1)");
+  CHECK(nothing.measured == "share of seeds 1, 95% exact (Clopper-Pearson) interval [0.4782, 1]; 5 of 5 seeds");
+  CHECK(nothing.verdict10 == "holds");
+  CHECK(nothing.measured10 == "share of seeds 1, 95% exact (Clopper-Pearson) interval [0.6915, 1]; 10 of 10 seeds");
+  CHECK(find(checks, "MountainCar: DQN does learn").verdict10 == "holds");
+  CHECK(find(checks, "MountainCar: MicaRL's policies at all iterations").verdict10 == "holds");
+  // 0 of 10 learn nothing: [0, 0.308] is below 1/2.
+  CHECK(find(checks, "MountainCar: A2C learns nothing").verdict.rfind("inconclusive at 5 seeds (6 seeds", 0) == 0);
+  CHECK(find(checks, "MountainCar: A2C learns nothing").verdict10 == "does not hold");
+  // --envs 1: all of seeds 1-5 learn (0 of 5 learn nothing), half of ten: on the edge, which no
+  // number of seeds decides.
+  const ClaimCheck& half = find(checks, "MountainCar: MicaRL learns nothing (--envs 1");
+  CHECK(half.verdict == "inconclusive at 5 seeds (6 seeds would decide it, if the share stays 0)");
+  CHECK(half.verdict10 == "inconclusive at 10 seeds (the estimate sits on the criterion's edge: no number of seeds decides it)");
   const std::string md = claims_markdown(checks);
   CHECK(md.find("| C3 | MountainCar: DQN does learn |") != std::string::npos);
+  CHECK(md.find("At seeds 1-10 (the ") != std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST_CASE("how many seeds would decide an inconclusive share: the binomial count for the share seen") {
+  const std::string root = "build/test_claims_b2";
+  fs::remove_all(root);
+  // 4 of 5 seeds learn nothing (0.8, exact interval [0.284, 0.995]). The verdict names the
+  // smallest number of seeds at which a share of 0.8 (rounded) has an exact interval above 1/2.
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int row, int seed) { return seed == 5 && row > 50 ? -150.0 : -200.0; },
+             1e-4, 0.99);
+  const auto checks = evaluate_claims(inputs(root));
+  const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
+  int expected = 0;
+  for (int n = 6; n <= 1000 && !expected; ++n)
+    if (clopper_pearson(static_cast<int>(std::lround(0.8 * n)), n).low > 0.5) expected = n;
+  CHECK(expected > 6);
+  CHECK(c.verdict == "inconclusive at 5 seeds (" + std::to_string(expected) + " seeds would decide it, if the share stays 0.8)");
+  CHECK(c.verdict10 == "not run (seeds 6-10 not stored)");
   fs::remove_all(root);
 }
 
@@ -115,7 +158,10 @@ TEST_CASE("claim C5 over a complete grid: eta against n per environment, and E =
   CHECK(eta_vs_n.measured.find("3 of 4 environments") != std::string::npos);
   const ClaimCheck& epochs = find(checks, "E = 64 and E = 128 give similar results");
   CHECK(epochs.verdict == "holds");
-  CHECK(epochs.measured.find("median relative difference 0.02, 95% interval over the 60 settings") != std::string::npos);
+  CHECK(epochs.measured.rfind("median relative difference 0.02, 95% expanded percentile bootstrap interval", 0) == 0);
+  // Every setting moves by 2%: none of the 60 differs by more than 10%.
+  CHECK(epochs.measured.find("the interval resamples the 60 settings; 0 of the 60 settings differ by more than 10% "
+                             "(CartPole-v1 0, Acrobot-v1 0, Pendulum-v1 0, MountainCar-v0 0)") != std::string::npos);
 
   // n moves the reward more than eta everywhere, and E = 128 doubles it.
   write_grid([](const std::string&, int n, int eta, int e) { return (10.0 * n + eta) * (e == 128 ? 2 : 1); });
@@ -123,38 +169,45 @@ TEST_CASE("claim C5 over a complete grid: eta against n per environment, and E =
   CHECK(find(checks, "more sensitive to eta than to n").verdict == "does not hold (estimate only: one seed per setting)");
   CHECK(find(checks, "more sensitive to eta than to n").measured.find("0 of 4 environments") != std::string::npos);
   CHECK(find(checks, "E = 64 and E = 128 give similar results").verdict == "does not hold");
+  // Doubled: all 60 differ by 100%, 15 per environment.
+  CHECK(find(checks, "E = 64 and E = 128 give similar results").measured.find("60 of the 60 settings differ by more than 10% "
+        "(CartPole-v1 15, Acrobot-v1 15, Pendulum-v1 15, MountainCar-v0 15)") != std::string::npos);
   fs::remove_all(root);
 }
 
 TEST_CASE("a check on some of the seeds only is marked provisional, with how many it rests on") {
   const std::string root = "build/test_claims_c";
   fs::remove_all(root);
-  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -200.0; }, 1e-4, 0.99, 1e-4, 2);
+  write_runs(root, "dqn-CartPole-v1", [](int, int) { return 300.0; }, 1e-4, 0.99, 1e-4, 2);
   const auto checks = evaluate_claims(inputs(root));
-  const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
+  const ClaimCheck& c = find(checks, "CartPole: DQN does not keep 500 on average");
   CHECK(c.verdict == "holds (provisional: 2 of 5 seeds)");
   CHECK(c.measured.find("seed{3,4,5}.csv") != std::string::npos);
-  // C3's two checks and the n = 50 residual check of C4 rest on this configuration.
+  // Only the checks that read DQN's CartPole runs alone have two seeds: the two shares that fall
+  // back and the mean.
   CHECK(claims_markdown(checks).find("3 of these verdicts are provisional") != std::string::npos);
   fs::remove_all(root);
 }
 
-TEST_CASE("a check whose interval straddles its criterion is inconclusive, and says how many seeds would decide it") {
+TEST_CASE("a mean whose t interval straddles its criterion is inconclusive, and the t count says how many seeds would decide it") {
   const std::string root = "build/test_claims_d";
   fs::remove_all(root);
-  // Four seeds flat at -200 and one that learns a little: the mean (-190) is above -199, but a
-  // resample without the fifth seed is at -200.
-  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int row, int seed) { return seed == 5 && row > 50 ? -150.0 : -200.0; },
-             1e-4, 0.99);
+  // DQN's final evaluation rewards 460, 465, 470, 475, 480: mean 470, s = 7.906, half-width
+  // 2.776 * 7.906 / sqrt(5) = 9.82 > 5 = the distance to 475. With that spread, t_{n-1} s / sqrt(n)
+  // first drops below 5 at n = 13 (4.78; n = 12: 5.02).
+  write_runs(root, "dqn-CartPole-v1", [](int, int seed) { return 455.0 + 5 * seed; });
   auto checks = evaluate_claims(inputs(root));
-  const ClaimCheck& c = find(checks, "MountainCar: MicaRL learns nothing");
-  CHECK(c.verdict.rfind("inconclusive at 5 seeds (about ", 0) == 0);
-  CHECK(c.measured.find("final reward -190, 95% interval [-200, ") != std::string::npos);
-  // Every seed at -150: the whole interval is above -199.
+  const ClaimCheck& c = find(checks, "CartPole: DQN does not keep 500 on average");
+  CHECK(c.verdict == "inconclusive at 5 seeds (13 seeds would decide it, if the estimate and the spread stay)");
+  CHECK(c.measured == "final reward 470, 95% t interval [460.2, 479.8]");
   fs::remove_all(root);
-  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int, int) { return -150.0; }, 1e-4, 0.99);
+  write_runs(root, "dqn-CartPole-v1", [](int, int seed) { return 400.0 + seed; });
   checks = evaluate_claims(inputs(root));
-  CHECK(find(checks, "MountainCar: MicaRL learns nothing").verdict == "does not hold");
+  CHECK(find(checks, "CartPole: DQN does not keep 500 on average").verdict == "holds");
+  fs::remove_all(root);
+  write_runs(root, "dqn-CartPole-v1", [](int, int seed) { return 490.0 + seed; });
+  checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "CartPole: DQN does not keep 500 on average").verdict == "does not hold");
   CHECK(find(checks, "MountainCar: MicaRL learns nothing (--envs 1").verdict == "not run");
   fs::remove_all(root);
 }
@@ -176,7 +229,13 @@ TEST_CASE("C2 is judged on the paper's curves and like for like") {
   }
   const auto checks = evaluate_claims(inputs(root));
   CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (the paper's curves").verdict == "holds");
-  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like").verdict == "does not hold");
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: the evaluation").verdict == "does not hold");
+  // eval_end, the like-for-like column of the re-made runs: not in these files, so not run, saying why.
+  const ClaimCheck& end = find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: eval_end");
+  CHECK(end.verdict == "not run");
+  CHECK(end.measured.find("have no column eval_end yet") != std::string::npos);
+  // Welch's interval of a difference of means: MicaRL (-80 - seed) against A2C (missing): not run.
+  CHECK(find(checks, "Acrobot-v1: MicaRL clearly better than A2C (the paper's").verdict == "not run");
   fs::remove_all(root);
 }
 
@@ -216,7 +275,7 @@ TEST_CASE("the residual and entropy checks show the authors' own values when the
     for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << ",500," << 0.01 * seed << ",0,0.6,1\n";
   }
   const auto checks = evaluate_claims(inputs(root));
-  CHECK(find(checks, "Bellman residual falls").measured.find("the authors' code run on this machine: 0.015 [0.01, 0.02] over their 2 seeds") !=
+  CHECK(find(checks, "Bellman residual falls").measured.find("the authors' code run on this machine: 0.015 [-0.04853, 0.07853] over their 2 seeds") !=
         std::string::npos);
   CHECK(find(checks, "entropy stays high").measured.find("the authors' code run on this machine: 0.6 [0.6, 0.6]") != std::string::npos);
   fs::remove_all(root);
@@ -298,7 +357,9 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   for (const auto& c : checks) {
     CAPTURE(c.what);
     CHECK(tex.find(latex_text(c.what) + " & " + latex_text(c.criterion) + " & " + latex_text(c.measured) + " & \\textbf{" +
-                   latex_text(c.verdict) + "} \\\\") != std::string::npos);
+                   latex_text(c.verdict) + "} & " +
+                   latex_text("**" + c.verdict10 + "**" + (c.measured10.empty() ? "" : ": " + c.measured10)) + " \\\\") !=
+          std::string::npos);
   }
   CHECK(tex.find(latex_text(ablations[0].choice)) != std::string::npos);
   fs::remove_all(root);

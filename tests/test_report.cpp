@@ -150,13 +150,22 @@ TEST_CASE("summary and verdicts: the counts of results/claims.md and the rows of
   const ClaimInputs in = inputs();
   const auto checks = evaluate_claims(in);
   CHECK(rendered("summary", {}) == verdict_summary(checks) + ".\n");
-  std::string rows = "| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
+  std::string rows = "| claim | statement | criterion | measured at seeds 1-5 | verdict at seeds 1-5 | at seeds 1-10 |\n"
+                     "|---|---|---|---|---|---|\n";
   int shown = 0;
   for (const auto& c : checks)
-    if (c.claim == "C1" || c.claim == "C5") rows += "| " + c.claim + " | " + c.what + " | " + c.criterion + " | " + c.measured + " | **" + c.verdict + "** |\n", ++shown;
+    if (c.claim == "C1" || c.claim == "C5")
+      rows += "| " + c.claim + " | " + c.what + " | " + c.criterion + " | " + c.measured + " | **" + c.verdict + "** | **" +
+                  c.verdict10 + "**" + (c.measured10.empty() ? "" : ": " + c.measured10) + " |\n",
+          ++shown;
   CHECK(shown > 2);
   CHECK(rendered("verdicts", {"C5", "C1"}) == rows);  // in the checks' order
   CHECK_THROWS_WITH_AS(rendered("verdicts", {"C1", "C9"}), "verdicts: no check of claim 'C9'", std::invalid_argument);
+  // The coverage block is the study the claims command computed, as given.
+  const std::vector<AblationCheck> none;
+  CHECK(render_block("coverage", {}, {checks, none, in, "| a |\n"}) == "| a |\n");
+  CHECK_THROWS_WITH_AS(render_block("coverage", {}, {checks, none, in}), "coverage: the coverage study was not computed",
+                       std::invalid_argument);
 }
 
 TEST_CASE("a report keeps every byte outside its blocks and its marker lines; a block's old lines are replaced") {
@@ -188,7 +197,7 @@ TEST_CASE("a report keeps every byte outside its blocks and its marker lines; a 
 TEST_CASE("a malformed, unmatched or nested marker or an unknown kind is an error naming FILE:LINE") {
   const std::string end = "<!-- end generated -->\n";
   CHECK(parse_error("a\n\n<!-- begin generated: figures x -->\n" + end) ==
-        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, cost, final-values, summary, sweep, verdicts)");
+        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, cost, coverage, final-values, summary, sweep, verdicts)");
   CHECK(parse_error("a\n<!-- begin generated: summary -->\nb\n") == "R.md:2: the block 'summary' begun here has no end marker");
   CHECK(parse_error("a\nb\n" + end) == "R.md:3: an end marker without a begin marker");
   CHECK(parse_error("<!-- begin generated: summary -->\n<!-- begin generated: cost -->\n" + end + end) ==

@@ -13,6 +13,7 @@
 #include <functional>
 #include <iostream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "common/command_line.hpp"
@@ -39,8 +40,9 @@ const char* kInconclusive = "inconclusive";
 struct SeedCurves {
   std::string config;
   std::vector<ResultsTable> seeds;
-  std::string missing;  // the paths of the seeds not stored, "" when all are
-  size_t wanted = 0;    // seeds asked for
+  std::vector<int> seed_ids;  // the seed of each stored run
+  std::string missing;        // the paths of the seeds not stored, "" when all are
+  size_t wanted = 0;          // seeds asked for
   bool complete() const { return missing.empty(); }
   int size() const { return static_cast<int>(seeds.size()); }
 };
@@ -59,13 +61,49 @@ SeedCurves load(const std::string& results_dir, const std::string& config, const
       continue;
     }
     c.seeds.push_back(read_results(path));  // a malformed stored file is an error, not a verdict
+    c.seed_ids.push_back(seed);
   }
   if (!absent.empty()) c.missing = results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
   return c;
 }
 
+bool has_column(const ResultsTable& table, const std::string& name) {
+  return std::find(table.columns.begin(), table.columns.end(), name) != table.columns.end();
+}
+
+// The stored runs of one set of seeds (1-5, the paper's; 1-10), each configuration read once.
+// `touched` records the configurations a check reads, so that the 10-seed column can say "not
+// run" when none of them has any of seeds 6-10 yet.
+class Runs {
+ public:
+  Runs(const ClaimInputs& in, std::vector<int> seeds) : in_(in), seeds_(std::move(seeds)) {}
+  const SeedCurves& operator()(const std::string& config) {
+    touched.insert(config);
+    auto it = cache_.find(config);
+    if (it == cache_.end()) it = cache_.emplace(config, load(in_.results_dir, config, seeds_)).first;
+    return it->second;
+  }
+  const ClaimInputs& inputs() const { return in_; }
+  // Whether a configuration read since the last clear has a stored seed beyond `first` seeds.
+  bool touched_has_seed_beyond(int first) const {
+    for (const auto& config : touched) {
+      const auto it = cache_.find(config);
+      if (it != cache_.end())
+        for (int id : it->second.seed_ids)
+          if (id > first) return true;
+    }
+    return false;
+  }
+  std::set<std::string> touched;
+
+ private:
+  const ClaimInputs& in_;
+  std::vector<int> seeds_;
+  std::map<std::string, SeedCurves> cache_;
+};
+
 // ---------------------------------------------------------------------------------------------
-// Per-seed quantities, and their mean over the seeds of a draw.
+// Per-seed quantities.
 
 // The standard deviation of a seed's curve over its last `rows` rows: how much it oscillates.
 double oscillation_of(const ResultsTable& seed, const std::string& column, size_t rows = 50) {
@@ -79,6 +117,7 @@ double oscillation_of(const ResultsTable& seed, const std::string& column, size_
 }
 
 using PerSeed = std::function<double(const ResultsTable&)>;
+using Passes = std::function<bool(const ResultsTable&)>;
 PerSeed final_of(const std::string& column) {
   return [column](const ResultsTable& s) { return final_value(s, column); };
 }
@@ -88,21 +127,25 @@ PerSeed window_of(const std::string& column, long first, long last) {
 PerSeed oscillation(const std::string& column) {
   return [column](const ResultsTable& s) { return oscillation_of(s, column); };
 }
+// Reaches `reach` and later falls below `fall`.
+Passes falls_back(const std::string& column, double reach = 475, double fall = 400) {
+  return [=](const ResultsTable& s) {
+    const auto r = s.values(column);
+    const auto first = std::find_if(r.begin(), r.end(), [&](double x) { return x >= reach; });
+    return first != r.end() && *std::min_element(first, r.end()) < fall;
+  };
+}
 
-// The per-seed values of a configuration (every stored seed, in order).
 std::vector<double> per_seed(const SeedCurves& c, const PerSeed& f) {
   std::vector<double> out;
   for (const auto& s : c.seeds) out.push_back(f(s));
   return out;
 }
-
-// Mean over the drawn seeds of a per-seed quantity.
 double mean_over(const SeedCurves& c, const std::vector<int>& draw, const PerSeed& f) {
   double sum = 0;
   for (int k : draw) sum += f(c.seeds[static_cast<size_t>(k)]);
   return sum / static_cast<double>(draw.size());
 }
-
 // The mean curve of COLUMN over the drawn seeds, row by row.
 std::vector<double> mean_curve(const SeedCurves& c, const std::vector<int>& draw, const std::string& column) {
   std::vector<double> curve;
@@ -122,20 +165,17 @@ std::string fmt(double x) {
 std::string fmt(const Interval& i) { return "[" + fmt(i.low) + ", " + fmt(i.high) + "]"; }
 
 // ---------------------------------------------------------------------------------------------
-// Criteria and verdicts.
+// Criteria.
 
 // The values that satisfy a criterion: an interval of the real line, each end open or closed.
 struct Criterion {
   double low = -INFINITY, high = INFINITY;
   bool low_open = false, high_open = false;
-  bool accepts(double x) const {
-    return (low_open ? x > low : x >= low) && (high_open ? x < high : x <= high);
-  }
-  // No value of [a, b] satisfies it.
+  bool accepts(double x) const { return (low_open ? x > low : x >= low) && (high_open ? x < high : x <= high); }
   bool rejects_all(const Interval& i) const {
     return (low_open ? i.high <= low : i.high < low) || (high_open ? i.low >= high : i.low > high);
   }
-  // Distance from x to the nearest end.
+  bool decides(const Interval& i) const { return (accepts(i.low) && accepts(i.high)) || rejects_all(i); }
   double margin(double x) const {
     return std::min(std::isfinite(low) ? std::fabs(x - low) : INFINITY, std::isfinite(high) ? std::fabs(x - high) : INFINITY);
   }
@@ -146,90 +186,209 @@ Criterion at_most(double t) { return {-INFINITY, t, false, false}; }
 Criterion below(double t) { return {-INFINITY, t, false, true}; }
 Criterion between(double a, double b) { return {a, b, false, false}; }
 
-// The three-way verdict of an estimate with its interval over `seeds` seeds. Inconclusive: the
-// interval's half-width shrinks about as 1/sqrt(seeds), so about seeds * (half-width / margin)^2
-// seeds would bring it clear of the criterion's nearest end.
-std::string verdict_of(const Criterion& c, double estimate, const Interval& i, int seeds) {
-  if (c.accepts(i.low) && c.accepts(i.high)) return kHolds;
-  if (c.rejects_all(i)) return kFails;
-  const double half = (i.high - i.low) / 2, margin = c.margin(estimate);
-  std::string v = std::string(kInconclusive) + " at " + std::to_string(seeds) + " seeds";
-  if (!std::isfinite(half)) return v + " (some resamples are unbounded: more seeds needed, how many is not estimated)";
-  const double needed = margin > 0 ? std::ceil(seeds * (half / margin) * (half / margin)) : INFINITY;
-  return v + (needed <= 1000 ? " (about " + fmt(std::max<double>(needed, seeds + 1)) + " seeds would likely decide it)"
-                             : " (the estimate sits on the criterion's edge: no practical number of seeds decides it)");
+// ---------------------------------------------------------------------------------------------
+// Measurements: an estimate on every stored seed, its 95% interval, and what the interval is.
+
+enum class Method { t, welch, exact, bootstrap, verdict_given };
+const char* method_words(Method m) {
+  switch (m) {
+    case Method::t: return "95% t interval";
+    case Method::welch: return "95% Welch interval";
+    case Method::exact: return "95% exact (Clopper-Pearson) interval";
+    case Method::bootstrap: return "95% expanded percentile bootstrap interval (under-covers at 5 seeds: the coverage table)";
+    case Method::verdict_given: return "";
+  }
+  return "";
 }
 
-// One row of the report: the statistic is computed on a draw of the seeds of `reads` (one group
-// per configuration, in that order); the estimate uses every stored seed once.
-struct CheckRow {
-  std::string claim, what, criterion;
-  Criterion accepts;
-  std::vector<const SeedCurves*> reads;
-  std::function<double(const SeedDraw&)> statistic;
-  std::string label;                    // what the statistic is, in a word or two
-  std::function<std::string()> detail;  // more numbers, on every stored seed (may be empty)
-  std::string anchor;                   // the authors' own value, where there is one
+struct Measurement {
+  std::string not_run;  // non-empty: the check cannot be made, and why
+  double estimate = NAN;
+  Interval interval;
+  Method method = Method::bootstrap;
+  std::string label, detail;
+  int seeds = 0;               // the fewest stored seeds of a configuration read
+  size_t wanted = 0;           // seeds asked for
+  std::string missing;         // seeds not stored (with at least two stored: a provisional verdict)
+  double sd = NAN, sd_other = NAN;  // t: the seeds' standard deviation; Welch: both groups'
+  int passes = 0;              // exact: how many seeds pass
+  std::string verdict;         // Method::verdict_given: the check's own verdict
 };
 
-ClaimCheck evaluate(const CheckRow& row) {
-  ClaimCheck c{row.claim, row.what, row.criterion, "", ""};
+// What a check reads: configurations, and the columns it needs in them.
+struct Read {
+  const SeedCurves* curves;
+  std::vector<std::string> columns;
+};
+
+// Whether the reads can be measured: a "not run" measurement when not (fewer than two seeds, or
+// a column that a stored run does not have yet), else one with the seeds filled in.
+Measurement prepare(const std::vector<Read>& reads) {
+  Measurement m;
   std::string missing;
   int fewest = 1 << 30;
-  size_t wanted = 0;
+  for (const Read& r : reads) {
+    if (!r.curves->complete()) missing += (missing.empty() ? "" : "; ") + r.curves->missing;
+    fewest = std::min(fewest, r.curves->size());
+    m.wanted = r.curves->wanted;
+  }
+  m.seeds = fewest;
+  m.missing = missing;
+  if (fewest < 2) {  // one seed has no spread
+    m.not_run = fewest == 0 ? "missing: " + missing
+                            : "1 of " + std::to_string(m.wanted) + " seeds stored; missing: " + missing;
+    return m;
+  }
+  for (const Read& r : reads)
+    for (const auto& column : r.columns) {
+      int without = 0;
+      for (const auto& s : r.curves->seeds) without += !has_column(s, column);
+      if (without)
+        m.not_run = std::to_string(without) + " of the " + std::to_string(r.curves->size()) + " stored runs of " +
+                    r.curves->config + " have no column " + column +
+                    (column == "eval_end" ? " yet (it waits for the runs re-made with it)" : "");
+    }
+  return m;
+}
+
+// The mean over seeds of a per-seed quantity: the t interval.
+Measurement mean_measure(const Read& read, const PerSeed& f, const std::string& label) {
+  Measurement m = prepare({read});
+  if (!m.not_run.empty()) return m;
+  const auto v = per_seed(*read.curves, f);
+  m.method = Method::t;
+  m.estimate = mean_of(v);
+  m.interval = t_interval(v);
+  m.sd = std::sqrt(sample_variance(v));
+  m.label = label;
+  return m;
+}
+
+// mean(a) - mean(b) of per-seed quantities: Welch's interval.
+Measurement welch_measure(const Read& a, const PerSeed& fa, const Read& b, const PerSeed& fb, const std::string& label,
+                          const std::string& name_a, const std::string& name_b) {
+  Measurement m = prepare({a, b});
+  if (!m.not_run.empty()) return m;
+  const auto va = per_seed(*a.curves, fa), vb = per_seed(*b.curves, fb);
+  m.method = Method::welch;
+  m.estimate = mean_of(va) - mean_of(vb);
+  m.interval = welch_interval(va, vb);
+  m.sd = std::sqrt(sample_variance(va));
+  m.sd_other = std::sqrt(sample_variance(vb));
+  m.label = label;
+  m.detail = name_a + " " + fmt(mean_of(va)) + ", " + name_b + " " + fmt(mean_of(vb));
+  return m;
+}
+
+// The share of seeds that pass: the exact interval.
+Measurement share_measure(const Read& read, const Passes& pass, const std::string& label) {
+  Measurement m = prepare({read});
+  if (!m.not_run.empty()) return m;
+  m.method = Method::exact;
+  for (const auto& s : read.curves->seeds) m.passes += pass(s);
+  m.estimate = static_cast<double>(m.passes) / read.curves->size();
+  m.interval = clopper_pearson(m.passes, read.curves->size());
+  m.label = label;
+  m.detail = std::to_string(m.passes) + " of " + std::to_string(read.curves->size()) + " seeds";
+  return m;
+}
+
+// Any other statistic of a draw of the seeds of `reads` (one group per read, in order): the
+// expanded percentile bootstrap.
+Measurement bootstrap_measure(const std::vector<Read>& reads, const std::function<double(const SeedDraw&)>& statistic,
+                              const std::string& label) {
+  Measurement m = prepare(reads);
+  if (!m.not_run.empty()) return m;
   std::vector<int> sizes;
-  for (const SeedCurves* curves : row.reads) {
-    if (!curves->complete()) missing += (missing.empty() ? "" : "; ") + curves->missing;
-    fewest = std::min(fewest, curves->size());
-    wanted = curves->wanted;
-    sizes.push_back(curves->size());
-  }
-  if (fewest < 2) {  // one seed has no spread to resample
-    c.measured = "missing: " + missing;
-    c.verdict = fewest == 0 ? kNotRun : std::string(kNotRun) + " (1 of " + std::to_string(wanted) + " seeds stored)";
-    return c;
-  }
-  const double estimate = row.statistic(all_seeds(sizes));
-  const Interval interval = bootstrap_interval(sizes, row.statistic);
-  c.measured = row.label + " " + fmt(estimate) + ", 95% interval " + fmt(interval);
-  if (row.detail) c.measured += "; " + row.detail();
-  if (!row.anchor.empty()) c.measured += "; " + row.anchor;
-  c.verdict = verdict_of(row.accepts, estimate, interval, fewest);
-  if (!missing.empty()) {
-    c.verdict += " (provisional: " + std::to_string(fewest) + " of " + std::to_string(wanted) + " seeds)";
-    c.measured += "; on the stored seeds only, missing: " + missing;
-  }
-  return c;
+  for (const Read& r : reads) sizes.push_back(r.curves->size());
+  m.method = Method::bootstrap;
+  m.estimate = statistic(all_seeds(sizes));
+  m.interval = expanded_bootstrap_interval(sizes, statistic);
+  m.label = label;
+  return m;
 }
 
 // ---------------------------------------------------------------------------------------------
-// The authors' own numbers (results/anchors, copied from the project's shared anchors).
+// Verdicts, and how many seeds would decide an inconclusive one.
 
-bool has_column(const ResultsTable& table, const std::string& name) {
-  return std::find(table.columns.begin(), table.columns.end(), name) != table.columns.end();
+constexpr int kMostSeeds = 1000;  // "how many seeds" looks no further
+
+// The number of seeds at which the interval of the statistic actually used, with the estimate
+// and spread seen, would clear the criterion (0: none up to kMostSeeds).
+int seeds_to_decide(const Criterion& c, const Measurement& m) {
+  const double margin = c.margin(m.estimate);
+  for (int n = m.seeds + 1; n <= kMostSeeds; ++n) {
+    switch (m.method) {
+      case Method::t:
+        if (student_t_quantile(0.975, n - 1) * m.sd / std::sqrt(n) < margin) return n;
+        break;
+      case Method::welch: {  // n seeds of each configuration
+        const double va = m.sd * m.sd, vb = m.sd_other * m.sd_other;
+        if (student_t_quantile(0.975, welch_df(va, n, vb, n)) * std::sqrt((va + vb) / n) < margin) return n;
+        break;
+      }
+      case Method::exact: {  // the share seen, kept
+        const int passes = static_cast<int>(std::lround(m.estimate * n));
+        if (c.decides(clopper_pearson(passes, n))) return n;
+        break;
+      }
+      case Method::bootstrap: {  // the half-width shrinks about as 1/sqrt(seeds)
+        const double half = (m.interval.high - m.interval.low) / 2;
+        if (half * std::sqrt(static_cast<double>(m.seeds) / n) < margin) return n;
+        break;
+      }
+      case Method::verdict_given: return 0;
+    }
+  }
+  return 0;
 }
 
-// "the authors' code on this machine: final X [interval] over their N seeds; their repository's
-// figure: Y" for CartPole-v1 n = 10, eta = 0.1, or "" when no anchor is stored (a file without
-// the column is left out).
-std::string cartpole_anchor(const ClaimInputs& in, const std::string& column, const std::string& figure_column) {
-  std::vector<double> finals;
-  for (const auto& run : authors_cartpole_runs(in.anchors_dir))
-    if (has_column(run, column)) finals.push_back(final_value(run, column));
-  std::string text;
-  if (finals.size() >= 2) {
-    const SeedSummary s = summarize_seeds(finals);
-    text = "the authors' code run on this machine: " + fmt(s.mean) + " " + fmt(s.mean_interval) + " over their " +
-           std::to_string(finals.size()) + " seeds";
+std::string verdict_of(const Criterion& c, const Measurement& m) {
+  if (!m.not_run.empty()) return kNotRun;
+  if (m.method == Method::verdict_given) return m.verdict;
+  std::string v;
+  if (c.accepts(m.interval.low) && c.accepts(m.interval.high)) {
+    v = kHolds;
+  } else if (c.rejects_all(m.interval)) {
+    v = kFails;
+  } else {
+    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " seeds";
+    if (!std::isfinite(m.interval.high - m.interval.low)) {
+      v += " (some resamples are unbounded: more seeds needed, how many is not estimated)";
+    } else if (c.margin(m.estimate) == 0) {
+      v += " (the estimate sits on the criterion's edge: no number of seeds decides it)";
+    } else {
+      const int n = seeds_to_decide(c, m);
+      const std::string as = m.method == Method::exact ? "if the share stays " + fmt(m.estimate)
+                                                       : "if the estimate and the spread stay";
+      v += n ? " (" + std::string(m.method == Method::bootstrap ? "about " : "") + std::to_string(n) +
+                   " seeds would decide it, " + as + ")"
+             : " (none: no number of seeds up to " + std::to_string(kMostSeeds) + " would decide it, " + as + ")";
+    }
   }
-  const std::string figure_path = in.anchors_dir + "/authors-repository-figures/CartPole-v1.csv";
-  if (file_exists(figure_path)) {
-    const ResultsTable figure = read_results(figure_path, ResultsKind::any);
-    if (has_column(figure, figure_column))
-      text += (text.empty() ? "" : "; ") + std::string("their repository's figure: ") + fmt(final_value(figure, figure_column));
-  }
-  return text;
+  if (!m.missing.empty()) v += " (provisional: " + std::to_string(m.seeds) + " of " + std::to_string(m.wanted) + " seeds)";
+  return v;
 }
+
+std::string measured_text(const Measurement& m) {
+  if (!m.not_run.empty()) return m.not_run;
+  std::string s = m.label + " " + fmt(m.estimate);
+  if (m.method != Method::verdict_given) s += ", " + std::string(method_words(m.method)) + " " + fmt(m.interval);
+  if (!m.detail.empty()) s += "; " + m.detail;
+  if (!m.missing.empty()) s += "; on the stored seeds only, missing: " + m.missing;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The checks: a claim is a list of rows, each its statement, its criterion (in words and as the
+// set of values that satisfy it) and the function that measures it on a set of seeds.
+
+struct Check {
+  std::string claim, what, criterion;
+  Criterion accepts;
+  std::function<Measurement(Runs&)> measure;
+  bool one_seed_grid = false;  // C5: the grid has one seed per setting, whatever the seed set
+};
 
 std::string micarl_config(const ClaimInputs& in, const std::string& env) {
   auto it = in.best.find(env);
@@ -242,12 +401,603 @@ std::string eta_of(const ClaimInputs& in, const std::string& env) {
 }
 
 // The reward each algorithm is judged on: as the paper plots it (MicaRL's training reward, the
-// baselines' evaluation reward) or like for like (every algorithm's evaluation reward).
+// baselines' evaluation reward), like for like on the evaluation reward, or like for like on
+// eval_end (every algorithm's policy at the end of the row on the same 100 fresh episodes).
 struct Quantity {
-  std::string micarl_column, words;
+  std::string micarl_column, baseline_column, words;
 };
-const Quantity kPaperCurves{"reward", " (the paper's curves: MicaRL's training reward, the baselines' evaluation reward)"};
-const Quantity kLikeForLike{"eval_reward", " (like for like: the evaluation reward of both)"};
+const Quantity kPaperCurves{"reward", "eval_reward",
+                            " (the paper's curves: MicaRL's training reward, the baselines' evaluation reward)"};
+const Quantity kLikeForLike{"eval_reward", "eval_reward", " (like for like: the evaluation reward of both)"};
+const Quantity kEvalEnd{"eval_end", "eval_end",
+                        " (like for like: eval_end, each policy at the row's end on the same 100 episodes)"};
+
+// "the authors' code on this machine: final X [interval] over their N seeds; their repository's
+// figure: Y" for CartPole-v1 n = 10, eta = 0.1, or "" when no anchor is stored.
+std::string cartpole_anchor(const ClaimInputs& in, const std::string& column, const std::string& figure_column) {
+  std::vector<double> finals;
+  for (const auto& run : authors_cartpole_runs(in.anchors_dir))
+    if (has_column(run, column)) finals.push_back(final_value(run, column));
+  std::string text;
+  if (finals.size() >= 2)
+    text = "the authors' code run on this machine: " + fmt(mean_of(finals)) + " " + fmt(t_interval(finals)) + " over their " +
+           std::to_string(finals.size()) + " seeds";
+  const std::string figure_path = in.anchors_dir + "/authors-repository-figures/CartPole-v1.csv";
+  if (file_exists(figure_path)) {
+    const ResultsTable figure = read_results(figure_path, ResultsKind::any);
+    if (has_column(figure, figure_column))
+      text += (text.empty() ? "" : "; ") + std::string("their repository's figure: ") + fmt(final_value(figure, figure_column));
+  }
+  return text;
+}
+
+Measurement with_detail(Measurement m, const std::string& more) {
+  if (m.not_run.empty() && !more.empty()) m.detail += (m.detail.empty() ? "" : "; ") + more;
+  return m;
+}
+
+// The first row's steps at which the seed-mean curve of COLUMN reaches `level` (infinite: never).
+double steps_to_reach(const SeedCurves& c, const std::vector<int>& draw, const std::string& column, double level) {
+  const auto r = mean_curve(c, draw, column);
+  const auto steps = c.seeds[static_cast<size_t>(draw[0])].values("steps");
+  for (size_t k = 0; k < r.size(); ++k)
+    if (r[k] >= level) return steps[k];
+  return INFINITY;
+}
+
+// The ratio of two configurations' mean final COLUMN (a over b), on a draw.
+std::function<double(const SeedDraw&)> ratio_of_finals(const SeedCurves& a, const SeedCurves& b, const std::string& column) {
+  return [&a, &b, column](const SeedDraw& d) { return mean_over(a, d[0], final_of(column)) / mean_over(b, d[1], final_of(column)); };
+}
+
+// A check combined over environments: holds in at least `needed` of them. Its verdict is
+// "holds" when that many hold, "does not hold" when too few could (holds + inconclusive <
+// needed), "inconclusive" otherwise; not run when any is.
+Measurement count_of(const std::vector<std::pair<std::string, std::pair<Criterion, Measurement>>>& parts, int needed) {
+  Measurement m;
+  m.method = Method::verdict_given;
+  int holds = 0, open = 0;
+  for (const auto& [name, part] : parts) {
+    const std::string v = verdict_of(part.first, part.second);
+    if (!part.second.not_run.empty()) {
+      m.not_run = name + ": " + part.second.not_run;
+      return m;
+    }
+    holds += v.rfind(kHolds, 0) == 0;
+    open += v.rfind(kInconclusive, 0) == 0;
+    m.detail += (m.detail.empty() ? "" : "; ") + name + " " + fmt(part.second.estimate) + " " + fmt(part.second.interval) +
+                " (" + v.substr(0, v.find(" (")) + ")";
+    m.seeds = part.second.seeds;
+  }
+  m.estimate = holds;
+  m.label = "holds in";
+  m.verdict = holds >= needed ? kHolds
+              : holds + open < needed ? kFails
+                                      : std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " seeds (" +
+                                            std::to_string(holds) + " hold, " + std::to_string(open) + " inconclusive)";
+  m.label = "environments where it holds:";
+  return m;
+}
+
+// ---- C1, CartPole-v1 ------------------------------------------------------------------------
+
+// The relative difference (MicaRL's final - DQN's) / |DQN's|: "about as good as DQN".
+Measurement as_good_as_dqn(Runs& runs, const std::string& env, const Quantity& q) {
+  const SeedCurves &m = runs(micarl_config(runs.inputs(), env)), &dqn = runs("dqn-" + env);
+  const std::string mc = q.micarl_column, bc = q.baseline_column;
+  Measurement out = bootstrap_measure({{&m, {mc}}, {&dqn, {bc}}}, [&m, &dqn, mc, bc](const SeedDraw& d) {
+    const double a = mean_over(m, d[0], final_of(mc)), b = mean_over(dqn, d[1], final_of(bc));
+    return (a - b) / std::fabs(b);
+  }, "relative difference");
+  if (out.not_run.empty())
+    out.detail = "MicaRL " + fmt(mean_of(per_seed(m, final_of(mc)))) + ", DQN " + fmt(mean_of(per_seed(dqn, final_of(bc))));
+  return out;
+}
+Measurement better_than(Runs& runs, const std::string& env, const std::string& baseline, const Quantity& q) {
+  const SeedCurves &m = runs(micarl_config(runs.inputs(), env)), &b = runs(baseline + "-" + env);
+  const std::string name = baseline == "dqn" ? "DQN" : "A2C";
+  Measurement out = welch_measure({&m, {q.micarl_column}}, final_of(q.micarl_column), {&b, {q.baseline_column}},
+                                  final_of(q.baseline_column), "difference", "MicaRL", name);
+  if (out.not_run.empty()) {
+    const Comparison c = compare_seeds(per_seed(m, final_of(q.micarl_column)), per_seed(b, final_of(q.baseline_column)));
+    out.detail += "; P(MicaRL > " + name + ") " + fmt(c.improvement) + " " + fmt(c.improvement_interval) + " (bootstrap)";
+  }
+  return out;
+}
+Measurement oscillates_less(Runs& runs, const std::string& env, const std::string& baseline, const Quantity& q) {
+  const SeedCurves &m = runs(micarl_config(runs.inputs(), env)), &b = runs(baseline + "-" + env);
+  return welch_measure({&m, {q.micarl_column}}, oscillation(q.micarl_column), {&b, {q.baseline_column}},
+                       oscillation(q.baseline_column), "difference", "MicaRL", baseline == "dqn" ? "DQN" : "A2C");
+}
+Measurement loss_ratio(Runs& runs, const std::string& env, const std::string& baseline) {
+  const SeedCurves &m = runs(micarl_config(runs.inputs(), env)), &b = runs(baseline + "-" + env);
+  Measurement out = bootstrap_measure({{&m, {"loss"}}, {&b, {"loss"}}}, ratio_of_finals(m, b, "loss"), "ratio");
+  if (out.not_run.empty())
+    out.detail = "MicaRL " + fmt(mean_of(per_seed(m, final_of("loss")))) + ", " + (baseline == "dqn" ? "DQN " : "A2C ") +
+                 fmt(mean_of(per_seed(b, final_of("loss"))));
+  return out;
+}
+
+const std::string kDifferenceBelowZero = "MicaRL's - DQN's < 0";
+
+void add_c1(std::vector<Check>& t, const ClaimInputs& in) {
+  const std::string env = "CartPole-v1", m = micarl_config(in, env);
+  for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
+    const std::string column = q.micarl_column, which = column == "reward" ? "training" : "evaluation";
+    t.push_back({"C1", "CartPole: MicaRL reaches 500 after a brief phase (its " + which + " reward)",
+                 "final reward (mean of the last 10 rows, mean over seeds) >= 475", at_least(475), [m, column](Runs& r) {
+                   return mean_measure({&r(m), {column}}, final_of(column), "final reward");
+                 }});
+    // "Brief": within the first quarter of the 1M steps, the longest phase that leaves the run
+    // mostly at 500, as the paper's Fig. 2 shows it.
+    t.push_back({"C1", "CartPole: the phase before MicaRL reaches 500 is brief (its " + which + " reward)",
+                 "steps until the seed-mean curve first reaches 475 <= 250 000 (a quarter of the run; never: inf)",
+                 at_most(250000), [m, column](Runs& r) {
+                   const SeedCurves& c = r(m);
+                   return bootstrap_measure({{&c, {column}}}, [&c, column](const SeedDraw& d) {
+                     return steps_to_reach(c, d[0], column, 475);
+                   }, "steps to 475");
+                 }});
+    t.push_back({"C1", "CartPole: MicaRL then stays at 500 (its " + which + " reward)",
+                 "the seed-mean curve never falls below 450 after its first row >= 475 (no such row: -inf)", at_least(450),
+                 [m, column](Runs& r) {
+                   const SeedCurves& c = r(m);
+                   return bootstrap_measure({{&c, {column}}}, [&c, column](const SeedDraw& d) {
+                     const auto v = mean_curve(c, d[0], column);
+                     const auto first = std::find_if(v.begin(), v.end(), [](double x) { return x >= 475; });
+                     return first == v.end() ? -INFINITY : *std::min_element(first, v.end());
+                   }, "lowest once at 475 or more:");
+                 }});
+  }
+  t.push_back({"C1", "CartPole: MicaRL's Bellman residual falls to about 1e-3", "final loss <= 1e-2 (within a factor 10 of 1e-3)",
+               at_most(1e-2), [m](Runs& r) {
+                 return with_detail(mean_measure({&r(m), {"loss"}}, final_of("loss"), "final loss"),
+                                    cartpole_anchor(r.inputs(), "loss", "loss_MicaRL"));
+               }});
+  // "Far below": an order of magnitude, what a log-scale loss plot shows as far.
+  for (const std::string baseline : {"dqn", "a2c"})
+    t.push_back({"C1", "CartPole: MicaRL's residual is far below " + std::string(baseline == "dqn" ? "DQN's" : "A2C's") + " loss",
+                 "MicaRL's mean final loss / the baseline's <= 0.1 (an order of magnitude; the losses measure different "
+                 "things, Sec. 5)",
+                 at_most(0.1), [env, baseline](Runs& r) { return loss_ratio(r, env, baseline); }});
+  t.push_back({"C1", "CartPole: the KL between successive MicaRL policies goes to zero",
+               "final KL <= 5% of the largest row of the seed-mean KL curve", at_most(0.05), [m](Runs& r) {
+                 const SeedCurves& c = r(m);
+                 return bootstrap_measure({{&c, {"kl"}}}, [&c](const SeedDraw& d) {
+                   const auto kl = mean_curve(c, d[0], "kl");
+                   return mean_over(c, d[0], final_of("kl")) / *std::max_element(kl.begin(), kl.end());
+                 }, "final KL / largest");
+               }});
+  t.push_back({"C1", "CartPole: MicaRL's normalised entropy stays high, about 0.65", "final normalised entropy in [0.5, 0.8]",
+               between(0.5, 0.8), [m](Runs& r) {
+                 return with_detail(mean_measure({&r(m), {"entropy"}}, final_of("entropy"), "final entropy"),
+                                    cartpole_anchor(r.inputs(), "entropy", "entropy_MicaRL"));
+               }});
+  t.push_back({"C1", "CartPole: A2C's entropy is even higher than MicaRL's", "A2C's final entropy - MicaRL's > 0", above(0),
+               [m](Runs& r) {
+                 return welch_measure({&r("a2c-CartPole-v1"), {"entropy"}}, final_of("entropy"), {&r(m), {"entropy"}},
+                                      final_of("entropy"), "difference", "A2C", "MicaRL");
+               }});
+  // "Reach 500 at times but oscillate": a seed either falls back or not, so the share of seeds.
+  for (const Quantity& q : {kLikeForLike, kEvalEnd}) {
+    const std::string column = q.baseline_column, words = column == "eval_end" ? " (eval_end)" : "";
+    for (const std::string baseline : {"dqn", "a2c"}) {
+      const std::string name = baseline == "dqn" ? "DQN" : "A2C", config = baseline + "-" + env;
+      t.push_back({"C1", "CartPole: " + name + " reaches 500 at times but oscillates" + words,
+                   "share of seeds whose " + std::string(column == "eval_end" ? "eval_end" : "evaluation reward") + " reaches >= 475 and later falls below 400 > 1/2", above(0.5),
+                   [config, column](Runs& r) { return share_measure({&r(config), {column}}, falls_back(column), "share of seeds"); }});
+    }
+    t.push_back({"C1", "CartPole: MicaRL does not fall back like them" + std::string(column == "eval_end" ? kEvalEnd.words : " (like for like: its evaluation reward)"),
+                 "share of seeds whose " + std::string(column == "eval_end" ? "eval_end" : "evaluation reward") +
+                     " reaches >= 475 and later falls below 400 < 1/2",
+                 below(0.5),
+                 [m, column](Runs& r) { return share_measure({&r(m), {column}}, falls_back(column), "share of seeds"); }});
+  }
+  for (const std::string baseline : {"dqn", "a2c"}) {
+    const std::string name = baseline == "dqn" ? "DQN" : "A2C", config = baseline + "-" + env;
+    t.push_back({"C1", "CartPole: " + name + " does not keep 500 on average", "mean final evaluation reward < 475", below(475),
+                 [config](Runs& r) { return mean_measure({&r(config), {"eval_reward"}}, final_of("eval_reward"), "final reward"); }});
+  }
+  for (const Quantity& q : {kPaperCurves, kEvalEnd})
+    for (const std::string baseline : {"dqn", "a2c"})
+      t.push_back({"C1", "CartPole: MicaRL achieves the best results, above " + std::string(baseline == "dqn" ? "DQN" : "A2C") + q.words,
+                   "MicaRL's final reward - the baseline's > 0", above(0),
+                   [env, baseline, q](Runs& r) { return better_than(r, env, baseline, q); }});
+  for (const Quantity& q : {kPaperCurves, kEvalEnd})
+    for (const std::string baseline : {"dqn", "a2c"})
+      t.push_back({"C1", "CartPole: MicaRL oscillates less than " + std::string(baseline == "dqn" ? "DQN" : "A2C") + q.words,
+                   "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - the baseline's < 0", below(0),
+                   [env, baseline, q](Runs& r) { return oscillates_less(r, env, baseline, q); }});
+}
+
+// ---- C2, Acrobot-v1 and Pendulum-v1 ---------------------------------------------------------
+
+void add_c2(std::vector<Check>& t, const ClaimInputs& in) {
+  for (const std::string env : {"Acrobot-v1", "Pendulum-v1"}) {
+    for (const Quantity& q : {kPaperCurves, kLikeForLike, kEvalEnd}) {
+      t.push_back({"C2", env + ": MicaRL about as good as DQN" + q.words, "(MicaRL's final reward - DQN's) / |DQN's| >= -10%",
+                   at_least(-0.1), [env, q](Runs& r) { return as_good_as_dqn(r, env, q); }});
+      t.push_back({"C2", env + ": MicaRL clearly better than A2C" + q.words,
+                   "MicaRL's final reward - A2C's > 0, with the whole interval", above(0),
+                   [env, q](Runs& r) { return better_than(r, env, "a2c", q); }});
+      t.push_back({"C2", env + ": MicaRL oscillates less than DQN" + q.words,
+                   "mean over seeds of a seed curve's std over its last 50 rows: " + kDifferenceBelowZero, below(0),
+                   [env, q](Runs& r) { return oscillates_less(r, env, "dqn", q); }});
+    }
+    for (const Quantity& q : {kPaperCurves, kEvalEnd})
+      t.push_back({"C2", env + ": MicaRL oscillates less than A2C" + q.words,
+                   "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - A2C's < 0", below(0),
+                   [env, q](Runs& r) { return oscillates_less(r, env, "a2c", q); }});
+    const std::string m = micarl_config(in, env);
+    t.push_back({"C2", env + ": a Bellman error persists as the network grows",
+                 "MicaRL's final loss / its mean loss over rows 11-20 >= 0.25", at_least(0.25), [m](Runs& r) {
+                   const SeedCurves& c = r(m);
+                   return bootstrap_measure({{&c, {"loss"}}}, [&c](const SeedDraw& d) {
+                     return mean_over(c, d[0], final_of("loss")) / mean_over(c, d[0], window_of("loss", 10, 20));
+                   }, "ratio");
+                 }});
+    if (env == "Acrobot-v1")
+      t.push_back({"C2", env + ": MicaRL's and DQN's loss curves are very similar",
+                   "MicaRL's mean final loss / DQN's in [0.5, 2] (within a factor 2)", between(0.5, 2),
+                   [env](Runs& r) { return loss_ratio(r, env, "dqn"); }});
+    else
+      t.push_back({"C2", env + ": MicaRL fits the loss much better than DQN",
+                   "MicaRL's mean final loss / DQN's <= 0.1 (an order of magnitude, as C1's \"far below\")", at_most(0.1),
+                   [env](Runs& r) { return loss_ratio(r, env, "dqn"); }});
+  }
+}
+
+// ---- C3, MountainCar-v0 ---------------------------------------------------------------------
+
+// A seed learns nothing when its final return stays at -199 or below (-200 is every step's -1
+// for 200 steps); a seed learns when its final return is above -190. The outcomes have two
+// modes (a seed learns or it does not), so each check is the share of seeds on one side, with
+// its exact interval, against a majority.
+Passes final_at_most(const std::string& column, double line) {
+  return [=](const ResultsTable& s) { return final_value(s, column) <= line; };
+}
+Passes final_above(const std::string& column, double line) {
+  return [=](const ResultsTable& s) { return final_value(s, column) > line; };
+}
+Passes entropy_always_at_least(double line) {
+  return [=](const ResultsTable& s) {
+    const auto e = s.values("entropy");
+    return std::all_of(e.begin(), e.end(), [&](double x) { return x >= line; });
+  };
+}
+
+void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
+  const std::string env = "MountainCar-v0", base = micarl_config(in, env);
+  for (const std::string& m : {base, base + "-envs1"}) {
+    const std::string sampling = m == base ? "" : " (--envs 1, the authors' sampling)";
+    t.push_back({"C3", "MountainCar: MicaRL learns nothing" + sampling,
+                 "share of seeds whose final reward <= -199 (learns nothing) > 1/2", above(0.5),
+                 [m](Runs& r) { return share_measure({&r(m), {"reward"}}, final_at_most("reward", -199), "share of seeds"); }});
+    t.push_back({"C3", "MountainCar: MicaRL's entropy stays near 1" + sampling,
+                 "share of seeds whose final normalised entropy >= 0.95 > 1/2", above(0.5), [m](Runs& r) {
+                   return share_measure({&r(m), {"entropy"}}, [](const ResultsTable& s) { return final_value(s, "entropy") >= 0.95; },
+                                        "share of seeds");
+                 }});
+  }
+  t.push_back({"C3", "MountainCar: MicaRL's policies at all iterations are close to uniform",
+               "share of seeds whose normalised entropy is >= 0.95 at every row > 1/2", above(0.5),
+               [base](Runs& r) { return share_measure({&r(base), {"entropy"}}, entropy_always_at_least(0.95), "share of seeds"); }});
+  t.push_back({"C3", "MountainCar: A2C learns nothing", "share of seeds whose final evaluation reward <= -199 > 1/2", above(0.5),
+               [](Runs& r) {
+                 return share_measure({&r("a2c-MountainCar-v0"), {"eval_reward"}}, final_at_most("eval_reward", -199), "share of seeds");
+               }});
+  t.push_back({"C3", "MountainCar: DQN does learn", "share of seeds whose final evaluation reward > -190 > 1/2", above(0.5),
+               [](Runs& r) {
+                 return share_measure({&r("dqn-MountainCar-v0"), {"eval_reward"}}, final_above("eval_reward", -190), "share of seeds");
+               }});
+  // "The results for all the other hyperparameters are very similar": the grid at E = 64 (the E
+  // the paper kept), one seed per setting, a setting learning or not.
+  t.push_back({"C3", "MountainCar: MicaRL's results for all other settings of n and eta are very similar (learn nothing)",
+               "share of the grid's 15 (n, eta) settings at E = 64 (seed 1 each) whose final reward <= -199 > 1/2", above(0.5),
+               [env](Runs& r) {
+                 Measurement m;
+                 std::string missing;
+                 for (int n : kSweepN)
+                   for (const auto& eta : kSweepEta) {
+                     const std::string path = r.inputs().results_dir + "/runs/" + sweep_config(env, n, eta, 64) + "/seed1.csv";
+                     if (!file_exists(path)) {
+                       missing = path;
+                       continue;
+                     }
+                     m.passes += final_value(read_results(path), "reward") <= -199;
+                     ++m.seeds;
+                   }
+                 if (!missing.empty()) {
+                   m.not_run = "the sweep is not complete (for example " + missing + " is missing): run `make sweep`";
+                   return m;
+                 }
+                 m.method = Method::exact;
+                 m.estimate = static_cast<double>(m.passes) / m.seeds;
+                 m.interval = clopper_pearson(m.passes, m.seeds);
+                 m.label = "share of settings";
+                 m.detail = std::to_string(m.passes) + " of " + std::to_string(m.seeds) + " settings";
+                 return m;
+               }, true});
+}
+
+// ---- C4, n in {10, 20, 50} (the appendix) ---------------------------------------------------
+
+void add_c4(std::vector<Check>& t, const ClaimInputs& in) {
+  for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"}) {
+    const std::string eta = eta_of(in, env);
+    const std::vector<std::string> configs = {"micarl-" + env + "-n10-" + eta, "micarl-" + env + "-n20-" + eta,
+                                              "micarl-" + env + "-n50-" + eta};
+    // The three configurations' means of f on a draw, and on every stored seed in words.
+    auto by_n = [configs](Runs& r, const PerSeed& f, const std::string& column, const std::string& label,
+                          const std::function<double(const std::vector<double>&)>& combine) {
+      const SeedCurves &a = r(configs[0]), &b = r(configs[1]), &c = r(configs[2]);
+      Measurement m = bootstrap_measure({{&a, {column}}, {&b, {column}}, {&c, {column}}}, [&a, &b, &c, f, combine](const SeedDraw& d) {
+        return combine({mean_over(a, d[0], f), mean_over(b, d[1], f), mean_over(c, d[2], f)});
+      }, label);
+      if (m.not_run.empty())
+        m.detail = "n10 " + fmt(mean_of(per_seed(a, f))) + ", n20 " + fmt(mean_of(per_seed(b, f))) + ", n50 " + fmt(mean_of(per_seed(c, f)));
+      return m;
+    };
+    if (env != "MountainCar-v0")
+      t.push_back({"C4", env + ": larger n learns faster at first",
+                   "mean reward over the first 10 rows increases with n: min(n20 - n10, n50 - n20) > 0", above(0),
+                   [by_n](Runs& r) {
+                     return by_n(r, window_of("reward", 0, 10), "reward", "smaller step",
+                                 [](const std::vector<double>& v) { return std::min(v[1] - v[0], v[2] - v[1]); });
+                   }});
+    t.push_back({"C4", env + ": final rewards about the same for n = 10, 20, 50",
+                 "spread of the three final rewards / their mean magnitude <= 10%", at_most(0.1), [by_n](Runs& r) {
+                   return by_n(r, final_of("reward"), "reward", "relative spread", [](const std::vector<double>& v) {
+                     const double spread = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+                     return spread / ((std::fabs(v[0]) + std::fabs(v[1]) + std::fabs(v[2])) / 3);
+                   });
+                 }});
+    const std::string n50 = configs[2];
+    t.push_back({"C4", env + ": the Bellman residual may grow with time for larger n (n = 50)",
+                 "n = 50: final loss / its mean loss over rows 11-20 > 1.5", above(1.5), [n50](Runs& r) {
+                   const SeedCurves& c = r(n50);
+                   return bootstrap_measure({{&c, {"loss"}}}, [&c](const SeedDraw& d) {
+                     return mean_over(c, d[0], final_of("loss")) / mean_over(c, d[0], window_of("loss", 10, 20));
+                   }, "ratio");
+                 }});
+  }
+}
+
+// ---- C5, the grid of Sec. 5 -----------------------------------------------------------------
+
+// Seed 1's final reward at every setting of the grid, or the first missing path.
+struct Grid {
+  std::map<std::string, double> final_reward;
+  std::string missing;
+  double at(const std::string& env, int n, const std::string& eta, int e) const {
+    return final_reward.at(env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e));
+  }
+};
+Grid load_grid(const ClaimInputs& in) {
+  Grid g;
+  for (const auto& env : environment_ids())
+    for (int n : kSweepN)
+      for (const auto& eta : kSweepEta)
+        for (int e : kSweepEpochs) {
+          const SeedCurves c = load(in.results_dir, sweep_config(env, n, eta, e), {1});
+          if (!c.complete()) {
+            g.missing = c.missing;
+            continue;
+          }
+          g.final_reward[env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e)] = final_value(c.seeds[0], "reward");
+        }
+  return g;
+}
+Measurement grid_not_run(const Grid& g) {
+  Measurement m;
+  m.not_run = "the sweep is not complete (for example " + g.missing + " is missing): run `make sweep`";
+  return m;
+}
+
+Measurement eta_against_n(Runs& r) {
+  const Grid g = load_grid(r.inputs());
+  if (!g.missing.empty()) return grid_not_run(g);
+  Measurement m;
+  m.method = Method::verdict_given;
+  int eta_wins = 0;
+  for (const auto& env : environment_ids()) {
+    double by_eta = 0, by_n = 0;
+    for (int n : kSweepN) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& eta : kSweepEta) lo = std::min(lo, g.at(env, n, eta, 64)), hi = std::max(hi, g.at(env, n, eta, 64));
+      by_eta += (hi - lo) / static_cast<double>(kSweepN.size());
+    }
+    for (const auto& eta : kSweepEta) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int n : kSweepN) lo = std::min(lo, g.at(env, n, eta, 64)), hi = std::max(hi, g.at(env, n, eta, 64));
+      by_n += (hi - lo) / static_cast<double>(kSweepEta.size());
+    }
+    m.detail += env + ": eta " + fmt(by_eta) + " vs n " + fmt(by_n) + "; ";
+    eta_wins += by_eta > by_n;
+  }
+  m.detail += std::to_string(eta_wins) + " of 4 environments; no interval (one seed per setting)";
+  m.label = "environments where eta matters more:";
+  m.estimate = eta_wins;
+  m.verdict = std::string(eta_wins >= 3 ? kHolds : kFails) + " (estimate only: one seed per setting)";
+  return m;
+}
+
+Measurement epochs_similar(Runs& r) {
+  const Grid g = load_grid(r.inputs());
+  if (!g.missing.empty()) return grid_not_run(g);
+  std::vector<double> relative;
+  std::string per_env;
+  int differ = 0, learn_64_only = 0, learn_128_only = 0;
+  for (const auto& env : environment_ids()) {
+    int here = 0;
+    for (int n : kSweepN)
+      for (const auto& eta : kSweepEta) {
+        const double a = g.at(env, n, eta, 64), b = g.at(env, n, eta, 128);
+        relative.push_back(std::fabs(b - a) / std::max(1e-9, std::fabs(a)));
+        here += relative.back() > 0.1;
+        if (env == "MountainCar-v0") learn_64_only += a > -199 && b <= -199, learn_128_only += b > -199 && a <= -199;
+      }
+    differ += here;
+    per_env += (per_env.empty() ? "" : ", ") + env + " " + std::to_string(here);
+  }
+  const int cells = static_cast<int>(relative.size());
+  Measurement m;
+  m.method = Method::bootstrap;
+  m.seeds = cells;
+  m.estimate = median_of(relative);
+  m.interval = expanded_bootstrap_interval({cells}, [&](const SeedDraw& d) { return median_of(pick(relative, d[0])); });
+  m.label = "median relative difference";
+  m.detail = "the interval resamples the " + std::to_string(cells) + " settings; " + std::to_string(differ) + " of the " +
+             std::to_string(cells) + " settings differ by more than 10% (" + per_env + "); on MountainCar-v0 " +
+             std::to_string(learn_64_only) + " learn (final > -199) at E = 64 only, " + std::to_string(learn_128_only) +
+             " at E = 128 only";
+  return m;
+}
+
+// The paper "reports separately for each environment the best choice of n and eta": at E = 64,
+// how far the grid's best setting ends above the paper's (seed 1 each).
+Measurement reported_setting_best(Runs& r) {
+  const Grid g = load_grid(r.inputs());
+  if (!g.missing.empty()) return grid_not_run(g);
+  Measurement m;
+  m.method = Method::verdict_given;
+  int within = 0;
+  for (const auto& env : environment_ids()) {
+    const auto best = r.inputs().best.find(env);
+    if (best == r.inputs().best.end()) continue;
+    const std::string setting = best->second;  // nN-etaX
+    const int n = std::stoi(setting.substr(1, setting.find('-') - 1));
+    const std::string eta = setting.substr(setting.find("-eta") + 4);
+    if (std::find(kSweepEta.begin(), kSweepEta.end(), eta) == kSweepEta.end()) continue;
+    const double mine = g.at(env, n, eta, 64);
+    double most = mine;
+    for (int k : kSweepN)
+      for (const auto& x : kSweepEta) most = std::max(most, g.at(env, k, x, 64));
+    const double gap = (most - mine) / std::max(1e-9, std::fabs(mine));
+    within += gap <= 0.1;
+    m.detail += (m.detail.empty() ? "" : "; ") + env + " " + setting + " " + fmt(mine) + ", the grid's best " + fmt(most) +
+                " (" + fmt(100 * gap) + "% above)";
+  }
+  m.estimate = within;
+  m.label = "environments within 10% of the grid's best:";
+  m.detail += "; no interval (one seed per setting)";
+  m.verdict = std::string(within == 4 ? kHolds : kFails) + " (estimate only: one seed per setting)";
+  return m;
+}
+
+void add_c5(std::vector<Check>& t, const ClaimInputs&) {
+  t.push_back({"C5", "MicaRL is more sensitive to eta than to n",
+               "per environment, over the sweep at E = 64: mean over n of the final-reward range across eta exceeds the "
+               "mean over eta of the range across n, in at least 3 of 4 environments",
+               at_least(3), eta_against_n, true});
+  t.push_back({"C5", "E = 64 and E = 128 give similar results",
+               "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%", at_most(0.1), epochs_similar,
+               true});
+  t.push_back({"C5", "The reported n and eta are each environment's best",
+               "in each environment, no setting of the grid at E = 64 ends more than 10% (of |final|) above the paper's "
+               "setting (seed 1 each)",
+               at_least(4), reported_setting_best, true});
+}
+
+// ---- C6, Sec. 5's statements over all environments ------------------------------------------
+
+void add_c6(std::vector<Check>& t, const ClaimInputs&) {
+  const std::vector<std::string> envs = {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"};
+  for (const Quantity& q : {kPaperCurves, kEvalEnd}) {
+    t.push_back({"C6", "MicaRL is superior or comparable to DQN on three of the four environments" + q.words,
+                 "the C2 check \"about as good as DQN\" ((MicaRL - DQN) / |DQN| >= -10%) holds in at least 3 of 4 environments",
+                 at_least(3), [envs, q](Runs& r) {
+                   std::vector<std::pair<std::string, std::pair<Criterion, Measurement>>> parts;
+                   for (const auto& env : envs) parts.push_back({env, {at_least(-0.1), as_good_as_dqn(r, env, q)}});
+                   return count_of(parts, 3);
+                 }});
+    t.push_back({"C6", "MicaRL is in general more stable than both A2C and DQN" + q.words,
+                 "its oscillation (std over the last 50 rows) is below DQN's and below A2C's (Welch, both) in at least 3 of 4 "
+                 "environments",
+                 at_least(3), [envs, q](Runs& r) {
+                   std::vector<std::pair<std::string, std::pair<Criterion, Measurement>>> parts;
+                   for (const auto& env : envs)
+                     for (const std::string b : {"dqn", "a2c"})
+                       parts.push_back({env + " vs " + (b == "dqn" ? "DQN" : "A2C"), {below(0), oscillates_less(r, env, b, q)}});
+                   // An environment counts when both of its comparisons hold.
+                   Measurement all = count_of(parts, 2 * 3);
+                   if (!all.not_run.empty()) return all;
+                   int holds = 0, open = 0;
+                   for (size_t k = 0; k < parts.size(); k += 2) {
+                     const std::string a = verdict_of(parts[k].second.first, parts[k].second.second),
+                                       b = verdict_of(parts[k + 1].second.first, parts[k + 1].second.second);
+                     const bool fa = a.rfind(kFails, 0) == 0, fb = b.rfind(kFails, 0) == 0;
+                     holds += a.rfind(kHolds, 0) == 0 && b.rfind(kHolds, 0) == 0;
+                     open += !fa && !fb && !(a.rfind(kHolds, 0) == 0 && b.rfind(kHolds, 0) == 0);
+                   }
+                   all.estimate = holds;
+                   all.verdict = holds >= 3 ? kHolds
+                                 : holds + open < 3 ? kFails
+                                                    : std::string(kInconclusive) + " at " + std::to_string(all.seeds) + " seeds (" +
+                                                          std::to_string(holds) + " hold, " + std::to_string(open) + " inconclusive)";
+                   return all;
+                 }});
+  }
+  t.push_back({"C6", "The final architecture holds I x n hidden units (I = 100 iterations)",
+               "every stored seed's last row has hidden = 100 n, in each of the paper's MicaRL configurations", at_least(1),
+               [envs](Runs& r) {
+                 Measurement m;
+                 m.method = Method::verdict_given;
+                 int right = 0, all = 0;
+                 for (const auto& env : envs) {
+                   const std::string config = micarl_config(r.inputs(), env);
+                   const SeedCurves& c = r(config);
+                   const int n = std::stoi(config.substr(config.find("-n") + 2));
+                   for (const auto& s : c.seeds) ++all, right += s.values("hidden").back() == 100.0 * n;
+                   if (c.seeds.empty()) m.not_run = "missing: " + c.missing;
+                 }
+                 m.estimate = all ? static_cast<double>(right) / all : NAN;
+                 m.label = "share of runs";
+                 m.detail = std::to_string(right) + " of " + std::to_string(all) + " runs; exact (no sampling: the network's size)";
+                 m.verdict = right == all ? kHolds : kFails;
+                 return m;
+               }});
+}
+
+// The whole table, in the report's order.
+std::vector<Check> claim_table(const ClaimInputs& in) {
+  std::vector<Check> t;
+  add_c1(t, in);
+  add_c2(t, in);
+  add_c3(t, in);
+  add_c4(t, in);
+  add_c5(t, in);
+  add_c6(t, in);
+  return t;
+}
+
+// The paper's statements that no check can decide, and why.
+const std::vector<std::pair<std::string, std::string>>& unchecked() {
+  static const std::vector<std::pair<std::string, std::string>> rows = {
+      {"\"The strong stability of MicaRL is probably due to the second term in Eq. (mirror) that acts as a regularizer\" (Sec. 5)",
+       "an explanation: testing it needs MicaRL without the KL term, which the paper's protocol does not run"},
+      {"\"Using small n, e.g. n = 1, would often lead to dead neurons and ... poor local optima\" (Sec. 5)",
+       "no run with n < 10 is in the paper's protocol, and dead units are not logged"},
+      {"CartPole: \"A2C and DQN loss curves are plateauing and oscillating, proving them to be unstable\" (Sec. 5)",
+       "their losses measure different things (Sec. 5 says so), and no level or oscillation of a TD or critic loss "
+       "separates instability from its ordinary noise without a reference; their returns' oscillation is checked (C1)"},
+      {"CartPole: \"there are a lot of states where both actions are viable ... not only finds an optimal policy, but several\" (Sec. 5)",
+       "an interpretation of the entropy (checked, C1): it needs each state's action values, which are not logged"},
+      {"CartPole: A2C's entropy is higher, \"but since its reward is still oscillating, one cannot draw the same conclusions\" (Sec. 5)",
+       "a caveat, not a result (A2C's entropy and oscillation are checked, C1)"},
+      {"MountainCar: \"the learned Q-function is a completely flat function\" (Sec. 5)",
+       "the Q-function is not logged; its consequence, an entropy near 1, is checked (C3)"},
+      {"\"Entropy regularization ... does not fully address the exploration problem\" and \"other exploration methods might "
+       "still be necessary\" (Sec. 5)",
+       "a conclusion drawn from C3, not a measurement"},
+      {"\"On par with the state-of-the-art\" (Sec. 5, summary)", "the state of the art is DQN here: checked as C2 and C6"},
+      {"\"We expect better performance as we increase the number of neurons\" (appendix)",
+       "an expectation; what the appendix says it confirms (faster learning at first) is checked (C4)"},
+      {"Hyper-parameters were searched with Ray Tune (Sec. 5)",
+       "a method: here every setting of the grid runs to its end instead (C5)"},
+  };
+  return rows;
+}
 
 }  // namespace
 
@@ -264,249 +1014,34 @@ std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir) 
   return runs;
 }
 
+std::vector<std::pair<std::string, std::string>> unchecked_statements() { return unchecked(); }
+
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
   ClaimInputs in = given;
   in.anchors_dir = anchors_dir_of(given);
+  std::vector<int> ten = in.seeds;
+  for (int s : kLaterSeeds)
+    if (std::find(ten.begin(), ten.end(), s) == ten.end()) ten.push_back(s);
+  Runs five_runs(in, in.seeds), ten_runs(in, ten);
   std::vector<ClaimCheck> out;
-  auto curves = [&](const std::string& config) { return load(in.results_dir, config, in.seeds); };
-  auto add = [&](std::string claim, std::string what, std::string criterion, Criterion accepts,
-                 std::vector<const SeedCurves*> reads, std::function<double(const SeedDraw&)> statistic, std::string label,
-                 std::function<std::string()> detail = nullptr, std::string anchor = "") {
-    out.push_back(evaluate({std::move(claim), std::move(what), std::move(criterion), accepts, std::move(reads),
-                            std::move(statistic), std::move(label), std::move(detail), std::move(anchor)}));
-  };
-  // Helpers for the statistics of the rows below: the mean over a draw's seeds.
-  auto mean_final = [](const SeedCurves& c, const std::string& column) {
-    return [&c, column](const std::vector<int>& d) { return mean_over(c, d, final_of(column)); };
-  };
-  // MicaRL's mean of `fm` minus a baseline's mean of `fb` (groups 0 and 1 of the draw), and the
-  // two means on every stored seed, in words.
-  auto difference = [](const SeedCurves& m, PerSeed fm, const SeedCurves& b, PerSeed fb) {
-    return [&m, &b, fm, fb](const SeedDraw& d) { return mean_over(m, d[0], fm) - mean_over(b, d[1], fb); };
-  };
-  auto both = [](const SeedCurves& m, PerSeed fm, const SeedCurves& b, PerSeed fb, const std::string& name) {
-    return [&m, &b, fm, fb, name] {
-      return "MicaRL " + fmt(mean_of(per_seed(m, fm))) + ", " + name + " " + fmt(mean_of(per_seed(b, fb)));
-    };
-  };
-
-  // C1 CartPole-v1.
-  {
-    const SeedCurves m = curves(micarl_config(in, "CartPole-v1")), dqn = curves("dqn-CartPole-v1"),
-                     a2c = curves("a2c-CartPole-v1");
-    for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
-      const std::string column = q.micarl_column, which = q.micarl_column == "reward" ? "training" : "evaluation";
-      const auto final_reward = mean_final(m, column);
-      add("C1", "CartPole: MicaRL reaches 500 after a brief phase (its " + which + " reward)",
-           "final reward (mean of the last 10 rows, mean over seeds) >= 475", at_least(475), {&m},
-           [=](const SeedDraw& d) { return final_reward(d[0]); }, "final reward");
-      add("C1", "CartPole: MicaRL then stays at 500 (its " + which + " reward)",
-           "the seed-mean curve never falls below 450 after its first row >= 475 (no such row: -inf)", at_least(450),
-           {&m},
-           [&m, column](const SeedDraw& d) {
-             const auto r = mean_curve(m, d[0], column);
-             const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
-             return first == r.end() ? -INFINITY : *std::min_element(first, r.end());
-           },
-           "lowest once at 475 or more:");
-    }
-    add("C1", "CartPole: MicaRL's Bellman residual falls to about 1e-3", "final loss <= 1e-2 (within a factor 10 of 1e-3)",
-         at_most(1e-2), {&m}, [=](const SeedDraw& d) { return mean_final(m, "loss")(d[0]); }, "final loss", nullptr,
-         cartpole_anchor(in, "loss", "loss_MicaRL"));
-    add("C1", "CartPole: the KL between successive MicaRL policies goes to zero",
-         "final KL <= 5% of the largest row of the seed-mean KL curve", at_most(0.05), {&m},
-         [&m](const SeedDraw& d) {
-           const auto kl = mean_curve(m, d[0], "kl");
-           return mean_over(m, d[0], final_of("kl")) / *std::max_element(kl.begin(), kl.end());
-         },
-         "final KL / largest");
-    add("C1", "CartPole: MicaRL's normalised entropy stays high, about 0.65", "final normalised entropy in [0.5, 0.8]",
-         between(0.5, 0.8), {&m}, [=](const SeedDraw& d) { return mean_final(m, "entropy")(d[0]); }, "final entropy",
-         nullptr, cartpole_anchor(in, "entropy", "entropy_MicaRL"));
-    // "reach 500 at times but oscillate": the share of seeds whose evaluation reward reaches 475
-    // and later falls below 400; MicaRL's evaluation reward is put to the same test.
-    auto falls_back = [](const SeedCurves& c, const std::string& column) {
-      return [&c, column](const SeedDraw& d) {
-        return mean_over(c, d[0], [column](const ResultsTable& s) {
-          const auto r = s.values(column);
-          const auto first = std::find_if(r.begin(), r.end(), [](double x) { return x >= 475; });
-          return first != r.end() && *std::min_element(first, r.end()) < 400 ? 1.0 : 0.0;
-        });
-      };
-    };
-    for (const SeedCurves* b : {&dqn, &a2c}) {
-      const std::string name = b == &dqn ? "DQN" : "A2C";
-      add("C1", "CartPole: " + name + " reaches 500 at times but oscillates",
-           "share of seeds whose evaluation reward reaches >= 475 and later falls below 400 > 1/2", above(0.5), {b},
-           falls_back(*b, "eval_reward"), "share of seeds");
-    }
-    add("C1", "CartPole: MicaRL does not fall back like them (like for like: its evaluation reward)",
-         "share of seeds whose evaluation reward reaches >= 475 and later falls below 400 < 1/2", below(0.5), {&m},
-         falls_back(m, "eval_reward"), "share of seeds");
-  }
-
-  // C2 Acrobot-v1 and Pendulum-v1, on the paper's curves and like for like.
-  for (const std::string env : {"Acrobot-v1", "Pendulum-v1"}) {
-    const SeedCurves m = curves(micarl_config(in, env)), dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
-    for (const Quantity& q : {kPaperCurves, kLikeForLike}) {
-      const std::string column = q.micarl_column;
-      add("C2", env + ": MicaRL about as good as DQN" + q.words,
-          "(MicaRL's final reward - DQN's) / |DQN's| >= -10%", at_least(-0.1), {&m, &dqn},
-          [&m, &dqn, column](const SeedDraw& d) {
-            const double a = mean_over(m, d[0], final_of(column)), b = mean_over(dqn, d[1], final_of("eval_reward"));
-            return (a - b) / std::fabs(b);
-          },
-          "relative difference", both(m, final_of(column), dqn, final_of("eval_reward"), "DQN"));
-      add("C2", env + ": MicaRL clearly better than A2C" + q.words,
-          "MicaRL's final reward - A2C's > 0, with the whole interval", above(0), {&m, &a2c},
-          difference(m, final_of(column), a2c, final_of("eval_reward")), "difference",
-          [&m, &a2c, column] {
-            const Comparison c = compare_seeds(per_seed(m, final_of(column)), per_seed(a2c, final_of("eval_reward")));
-            return "P(MicaRL > A2C) " + fmt(c.improvement) + " " + fmt(c.improvement_interval);
-          });
-      add("C2", env + ": MicaRL oscillates less than DQN" + q.words,
-          "mean over seeds of a seed curve's std over its last 50 rows: MicaRL's - DQN's < 0", below(0), {&m, &dqn},
-          difference(m, oscillation(column), dqn, oscillation("eval_reward")), "difference",
-          both(m, oscillation(column), dqn, oscillation("eval_reward"), "DQN"));
-    }
-    add("C2", env + ": a Bellman error persists as the network grows",
-         "MicaRL's final loss / its mean loss over rows 11-20 >= 0.25", at_least(0.25), {&m},
-         [&m](const SeedDraw& d) { return mean_over(m, d[0], final_of("loss")) / mean_over(m, d[0], window_of("loss", 10, 20)); },
-         "ratio");
-  }
-
-  // C3 MountainCar-v0, for both sampling schemes of MicaRL (16 copies; the authors' one).
-  {
-    const std::string env = "MountainCar-v0";
-    const SeedCurves m = curves(micarl_config(in, env)), m1 = curves(micarl_config(in, env) + "-envs1"),
-                     dqn = curves("dqn-" + env), a2c = curves("a2c-" + env);
-    for (const SeedCurves* c : {&m, &m1}) {
-      const std::string sampling = c == &m ? "" : " (--envs 1, the authors' sampling)";
-      add("C3", "MountainCar: MicaRL learns nothing" + sampling, "final reward <= -199", at_most(-199), {c},
-           [=](const SeedDraw& d) { return mean_final(*c, "reward")(d[0]); }, "final reward");
-      add("C3", "MountainCar: MicaRL's entropy stays near 1" + sampling, "final normalised entropy >= 0.95",
-           at_least(0.95), {c}, [=](const SeedDraw& d) { return mean_final(*c, "entropy")(d[0]); }, "final entropy");
-    }
-    add("C3", "MountainCar: A2C learns nothing", "final evaluation reward <= -199", at_most(-199), {&a2c},
-         [=](const SeedDraw& d) { return mean_final(a2c, "eval_reward")(d[0]); }, "final reward");
-    add("C3", "MountainCar: DQN does learn", "final evaluation reward > -190", above(-190), {&dqn},
-         [=](const SeedDraw& d) { return mean_final(dqn, "eval_reward")(d[0]); }, "final reward");
-  }
-
-  // C4 n in {10, 20, 50} at each environment's best eta.
-  for (const std::string env : {"CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCar-v0"}) {
-    const std::string eta = eta_of(in, env);
-    const SeedCurves n10 = curves("micarl-" + env + "-n10-" + eta), n20 = curves("micarl-" + env + "-n20-" + eta),
-                     n50 = curves("micarl-" + env + "-n50-" + eta);
-    const std::vector<const SeedCurves*> all = {&n10, &n20, &n50};
-    auto by_n = [&all](const PerSeed& f) {
-      return [&all, f](const SeedDraw& d) {
-        return std::vector<double>{mean_over(*all[0], d[0], f), mean_over(*all[1], d[1], f), mean_over(*all[2], d[2], f)};
-      };
-    };
-    auto describe = [&all](const PerSeed& f) {
-      return [&all, f] {
-        return "n10 " + fmt(mean_of(per_seed(*all[0], f))) + ", n20 " + fmt(mean_of(per_seed(*all[1], f))) + ", n50 " +
-               fmt(mean_of(per_seed(*all[2], f)));
-      };
-    };
-    if (env != "MountainCar-v0") {
-      const auto early = by_n(window_of("reward", 0, 10));
-      add("C4", env + ": larger n learns faster at first",
-           "mean reward over the first 10 rows increases with n: min(n20 - n10, n50 - n20) > 0", above(0), all,
-           [=](const SeedDraw& d) {
-             const auto v = early(d);
-             return std::min(v[1] - v[0], v[2] - v[1]);
-           },
-           "smaller step", describe(window_of("reward", 0, 10)));
-    }
-    const auto finals = by_n(final_of("reward"));
-    add("C4", env + ": final rewards about the same for n = 10, 20, 50",
-         "spread of the three final rewards / their mean magnitude <= 10%", at_most(0.1), all,
-         [=](const SeedDraw& d) {
-           const auto v = finals(d);
-           const double spread = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
-           return spread / ((std::fabs(v[0]) + std::fabs(v[1]) + std::fabs(v[2])) / 3);
-         },
-         "relative spread", describe(final_of("reward")));
-    add("C4", env + ": the Bellman residual may grow with time for larger n (n = 50)",
-         "n = 50: final loss / its mean loss over rows 11-20 > 1.5", above(1.5), {&n50},
-         [&n50](const SeedDraw& d) {
-           return mean_over(n50, d[0], final_of("loss")) / mean_over(n50, d[0], window_of("loss", 10, 20));
-         },
-         "ratio");
-  }
-
-  // C5 needs the grid of Sec. 5 (`make sweep`, seed 1 of each setting). With one seed per
-  // setting there is nothing to resample over seeds: the E check resamples the grid's settings
-  // instead, and the eta-against-n check gives its estimate alone.
-  {
-    ClaimCheck eta_vs_n{"C5", "MicaRL is more sensitive to eta than to n",
-                        "per environment, over the sweep at E = 64: mean over n of the final-reward range across eta "
-                        "exceeds the mean over eta of the range across n, in at least 3 of 4 environments",
-                        "", ""};
-    ClaimCheck epochs{"C5", "E = 64 and E = 128 give similar results",
-                      "median over (env, n, eta) of |final(E=128) - final(E=64)| / |final(E=64)| <= 10%", "", ""};
-    const std::vector<int>& ns = kSweepN;
-    const std::vector<std::string>& etas = kSweepEta;
-    const std::vector<std::string>& envs = environment_ids();  // the grid's, in the Makefile's ENVS order
-    std::string missing;
-    std::map<std::string, double> final_reward;
-    auto key = [](const std::string& env, int n, const std::string& eta, int e) {
-      return env + "/" + std::to_string(n) + "/" + eta + "/" + std::to_string(e);
-    };
-    for (const auto& env : envs)
-      for (int n : ns)
-        for (const auto& eta : etas)
-          for (int e : kSweepEpochs) {
-            const SeedCurves c = load(in.results_dir, sweep_config(env, n, eta, e), {1});
-            if (!c.complete()) {
-              missing = c.missing;
-              continue;
-            }
-            final_reward[key(env, n, eta, e)] = final_value(c.seeds[0], "reward");
-          }
-    if (!missing.empty()) {
-      for (ClaimCheck* c : {&eta_vs_n, &epochs}) {
-        c->measured = "the sweep is not complete (for example " + missing + " is missing): run `make sweep`";
-        c->verdict = kNotRun;
-      }
+  for (const Check& check : claim_table(in)) {
+    ClaimCheck c{check.claim, check.what, check.criterion, "", "", "", ""};
+    const Measurement m = check.measure(five_runs);
+    c.measured = measured_text(m);
+    c.verdict = verdict_of(check.accepts, m);
+    if (check.one_seed_grid) {
+      c.verdict10 = "as at seeds 1-5 (the grid has one seed per setting)";
     } else {
-      auto f = [&](const std::string& env, int n, const std::string& eta, int e) { return final_reward.at(key(env, n, eta, e)); };
-      int eta_wins = 0;
-      for (const auto& env : envs) {
-        double by_eta = 0, by_n = 0;
-        for (int n : ns) {
-          double lo = INFINITY, hi = -INFINITY;
-          for (const auto& eta : etas) lo = std::min(lo, f(env, n, eta, 64)), hi = std::max(hi, f(env, n, eta, 64));
-          by_eta += (hi - lo) / static_cast<double>(ns.size());
-        }
-        for (const auto& eta : etas) {
-          double lo = INFINITY, hi = -INFINITY;
-          for (int n : ns) lo = std::min(lo, f(env, n, eta, 64)), hi = std::max(hi, f(env, n, eta, 64));
-          by_n += (hi - lo) / static_cast<double>(etas.size());
-        }
-        eta_vs_n.measured += env + ": eta " + fmt(by_eta) + " vs n " + fmt(by_n) + "; ";
-        eta_wins += by_eta > by_n;
+      ten_runs.touched.clear();
+      const Measurement m10 = check.measure(ten_runs);
+      if (!ten_runs.touched_has_seed_beyond(static_cast<int>(in.seeds.size()))) {
+        c.verdict10 = std::string(kNotRun) + " (seeds 6-10 not stored)";
+      } else {
+        c.measured10 = measured_text(m10);
+        c.verdict10 = verdict_of(check.accepts, m10);
       }
-      eta_vs_n.measured += std::to_string(eta_wins) + " of 4 environments; no interval (one seed per setting)";
-      eta_vs_n.verdict = std::string(eta_wins >= 3 ? kHolds : kFails) + " (estimate only: one seed per setting)";
-      std::vector<double> relative;
-      for (const auto& env : envs)
-        for (int n : ns)
-          for (const auto& eta : etas)
-            relative.push_back(std::fabs(f(env, n, eta, 128) - f(env, n, eta, 64)) / std::max(1e-9, std::fabs(f(env, n, eta, 64))));
-      const int cells = static_cast<int>(relative.size());
-      const auto median_of_draw = [&](const SeedDraw& d) { return median_of(pick(relative, d[0])); };
-      const double estimate = median_of(relative);
-      const Interval interval = bootstrap_interval({cells}, median_of_draw);
-      epochs.measured = "median relative difference " + fmt(estimate) + ", 95% interval over the " + std::to_string(cells) +
-                        " settings " + fmt(interval);
-      epochs.verdict = verdict_of(at_most(0.1), estimate, interval, cells);
-      if (epochs.verdict.rfind(kInconclusive, 0) == 0) epochs.verdict = "inconclusive over the grid's settings";
     }
-    out.push_back(eta_vs_n);
-    out.push_back(epochs);
+    out.push_back(c);
   }
   return out;
 }
@@ -563,50 +1098,99 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
   return out;
 }
 
-std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
+namespace {
+
+// "N hold, N do not hold, N are inconclusive, N not run" of one column of verdicts.
+std::string verdict_counts(const std::vector<std::string>& verdicts, const std::string& noun) {
   int holds = 0, fails = 0, inconclusive = 0, not_run = 0, provisional = 0;
-  for (const auto& c : checks) {
-    if (c.verdict.find("provisional") != std::string::npos) ++provisional;
-    if (c.verdict.rfind(kHolds, 0) == 0)
+  for (const auto& v : verdicts) {
+    if (v.find("provisional") != std::string::npos) ++provisional;
+    if (v.rfind(kHolds, 0) == 0)
       ++holds;
-    else if (c.verdict.rfind(kFails, 0) == 0)
+    else if (v.rfind(kFails, 0) == 0)
       ++fails;
-    else if (c.verdict.rfind(kInconclusive, 0) == 0)
+    else if (v.rfind(kInconclusive, 0) == 0)
       ++inconclusive;
     else
       ++not_run;
   }
-  std::string s = std::to_string(holds) + " checks hold, " + std::to_string(fails) + " do not hold, " +
+  std::string s = std::to_string(holds) + noun + " hold, " + std::to_string(fails) + " do not hold, " +
                   std::to_string(inconclusive) + " are inconclusive, " + std::to_string(not_run) + " not run";
   if (provisional) s += "; " + std::to_string(provisional) + " of these verdicts are provisional (some seeds still missing)";
   return s;
 }
 
-std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations) {
+}  // namespace
+
+std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
+  std::vector<std::string> five, ten;
+  for (const auto& c : checks) {
+    five.push_back(c.verdict);
+    if (c.verdict10.rfind("as at seeds 1-5", 0) != 0) ten.push_back(c.verdict10);  // the grid: one seed, counted once
+  }
+  return "At seeds 1-5 (the paper's): " + verdict_counts(five, " checks") + ". At seeds 1-10 (the " +
+         std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, "");
+}
+
+namespace {
+
+std::string ten_seed_cell(const ClaimCheck& c) {
+  return "**" + c.verdict10 + "**" + (c.measured10.empty() ? "" : ": " + c.measured10);
+}
+
+}  // namespace
+
+std::string claims_table_markdown(const std::vector<ClaimCheck>& checks, const std::vector<std::string>& claims) {
+  std::string md = "| claim | statement | criterion | measured at seeds 1-5 | verdict at seeds 1-5 | at seeds 1-10 |\n"
+                   "|---|---|---|---|---|---|\n";
+  for (const auto& c : checks)
+    if (claims.empty() || std::find(claims.begin(), claims.end(), c.claim) != claims.end())
+      md += "| " + c.claim + " | " + c.what + " | " + c.criterion + " | " + c.measured + " | **" + c.verdict + "** | " +
+            ten_seed_cell(c) + " |\n";
+  return md;
+}
+
+std::string unchecked_markdown() {
+  std::string md = "| statement | why no check decides it |\n|---|---|\n";
+  for (const auto& [statement, why] : unchecked_statements()) md += "| " + statement + " | " + why + " |\n";
+  return md;
+}
+
+std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations,
+                            const std::string& coverage) {
   std::ostringstream md;
   md << "# Verdicts on the paper's claims\n\n"
-     << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (five seeds each; the "
-        "sweep, seed 1). \"final\" is a seed's mean over its last 10 rows (the last 100 000 steps); estimates are "
-        "means over seeds. Each estimate comes with a 95% percentile bootstrap interval over seeds ("
+     << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (the sweep: seed 1). \"final\" is "
+        "a seed's mean over its last 10 rows (the last 100 000 steps); estimates are over seeds. Each estimate comes with "
+        "a 95% interval over seeds, named in its row: a mean of per-seed values has the Student-t interval, a difference "
+        "of two configurations' means Welch's, a share of seeds (an outcome with two modes: a seed learns or it does "
+        "not) the exact Clopper-Pearson interval, and any other statistic (a ratio, a spread, a minimum, a first "
+        "passage, a median) the expanded percentile bootstrap ("
      << kBootstrapResamples
-     << " resamples of the seeds with replacement, within each configuration). A check **holds** when the whole "
-        "interval satisfies its criterion, **does not hold** when none of it does, and is **inconclusive** "
-        "otherwise: five seeds cannot tell, and the verdict says about how many would. The paper plots MicaRL's "
-        "training reward against the baselines' evaluation reward; the checks that compare them are made both on "
-        "those curves and like for like, on the evaluation reward of both. The criteria are ours: the paper states "
-        "its claims in words.\n\n"
-     << verdict_summary(checks) << ".\n\n| claim | statement | criterion | measured | verdict |\n|---|---|---|---|---|\n";
-  for (const auto& c : checks)
-    md << "| " << c.claim << " | " << c.what << " | " << c.criterion << " | " << c.measured << " | **" << c.verdict << "** |\n";
+     << " resamples of the seeds with replacement, within each configuration), which under-covers at five seeds "
+        "(the coverage table at the end). A check **holds** when the whole interval satisfies its criterion, **does not "
+        "hold** when none of it does, and is **inconclusive** otherwise, with the number of seeds at which the same "
+        "interval, with the estimate and spread seen, would decide it. At five seeds a share of seeds cannot hold "
+        "against a majority: even 5 of 5 has the exact interval [0.478, 1]; 6 of 6 decides. Each check is made at the "
+        "paper's seeds 1-5 and again at seeds 1-10 (\"not run\" until seeds 6-10 are stored). The paper plots MicaRL's "
+        "training reward against the baselines' evaluation reward; the checks that compare them are made on those curves, "
+        "like for like on the evaluation reward, and like for like on `eval_end` (every algorithm's policy at the end of "
+        "each row on the same 100 fresh episodes; \"not run\" until the runs have that column). The criteria are ours, "
+        "fixed in `src/results/claims.cpp` before the runs they judge: the paper states its claims in words.\n\n"
+     << verdict_summary(checks) << ".\n\n" << claims_table_markdown(checks, {});
+  md << "\n## Statements of Sec. 5 and the appendix that no check decides\n\n" << unchecked_markdown();
   if (!ablations.empty()) {
     md << "\n## The package's own choices against the authors'\n\n"
        << "Each row compares a configuration of the paper run with one of the package's defaults against the same "
           "configuration with the authors' choice, on the seeds' final reward, loss and entropy: the variant's "
-          "mean against the default's, the difference of means with its 95% bootstrap interval, and the "
-          "probability that a seed of the variant beats a seed of the default. A difference is shown when its "
-          "interval excludes 0; a choice **makes a difference** when one of the three does.\n\n"
+          "mean against the default's, the difference of means with its 95% Welch interval, and the "
+          "probability that a seed of the variant beats a seed of the default (with its expanded percentile bootstrap "
+          "interval). A difference is shown when its interval excludes 0; a choice **makes a difference** when one of the "
+          "three does.\n\n"
        << ablations_markdown(ablations);
   }
+  if (!coverage.empty())
+    md << "\n## How often the intervals cover at five seeds\n\n" << coverage;
   return md.str();
 }
 
@@ -625,11 +1209,12 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
   tex << "% Generated by `build/micarl claims --latex` from results/runs: do not edit.\n"
       << "\\newcommand{\\claimsummary}{" << latex_text(verdict_summary(checks)) << "}\n"
       << "\\newcommand{\\claimtable}{%\n"
-      << "\\begin{longtable}{@{}p{0.045\\linewidth}p{0.25\\linewidth}p{0.2\\linewidth}p{0.3\\linewidth}p{0.13\\linewidth}@{}}\n"
-      << "\\toprule claim & statement & criterion & measured & verdict \\\\ \\midrule\\endhead\n";
+      << "\\begin{longtable}{@{}p{0.04\\linewidth}p{0.19\\linewidth}p{0.17\\linewidth}p{0.27\\linewidth}p{0.12\\linewidth}p{0.12\\linewidth}@{}}\n"
+      << "\\toprule claim & statement & criterion & measured at seeds 1-5 & verdict at seeds 1-5 & at seeds 1-10 \\\\ \\midrule\\endhead\n";
   for (const auto& c : checks)
     tex << latex_text(c.claim) << " & " << latex_text(c.what) << " & " << latex_text(c.criterion) << " & "
-        << latex_text(c.measured) << " & \\textbf{" << latex_text(c.verdict) << "} \\\\\n";
+        << latex_text(c.measured) << " & \\textbf{" << latex_text(c.verdict) << "} & " << latex_text(ten_seed_cell(c))
+        << " \\\\\n";
   tex << "\\bottomrule\n\\end{longtable}}\n"
       << "\\newcommand{\\ablationtable}{%\n"
       << "\\begin{longtable}{@{}p{0.17\\linewidth}p{0.16\\linewidth}p{0.17\\linewidth}p{0.17\\linewidth}p{0.17\\linewidth}p{0.1\\linewidth}@{}}\n"
@@ -726,8 +1311,9 @@ int claims_command(int argc, char** argv) {
   const Report report = parse_report(report_file, report_text);
   const auto checks = evaluate_claims(in);
   const auto ablations = evaluate_ablations(in);
-  const ReportSources sources{checks, ablations, in};
-  const std::string md = claims_markdown(checks, ablations);
+  const std::string coverage = coverage_markdown(coverage_study());
+  const ReportSources sources{checks, ablations, in, coverage};
+  const std::string md = claims_markdown(checks, ablations, coverage);
   std::vector<std::string> stale;  // the blocks of the report that differ from the new ones
   const std::string rendered = render_report(report, sources, &stale);  // before any write: a bad block writes nothing
   if (!check_path.empty()) {  // --check-report: one line per stale file or block, nothing written

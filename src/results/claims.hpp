@@ -1,14 +1,20 @@
-// `micarl claims`: a verdict on each of the paper's claims (FACTS §6), computed from the stored
-// runs, and on each of the package's own choices (the ablations).
+// `micarl claims`: a verdict on each of the paper's claims (Sec. 5 and the appendix), computed
+// from the stored runs, and on each of the package's own choices (the ablations).
 //
-// Each claim is split into checks, a row each: the statement, a measurable criterion, the
-// estimate on the stored seeds with its 95% bootstrap interval over seeds (src/results/seed_statistics),
-// and a three-way verdict: "holds" when the whole interval satisfies the criterion, "does not
-// hold" when none of it does, "inconclusive at 5 seeds" otherwise (with about how many seeds
-// would decide it). A check whose runs are not all stored says so instead of guessing.
+// Each claim is split into checks, a row each of a table in claims.cpp (claim_table): the
+// statement, a measurable criterion fixed before the runs it judges, and the function that
+// measures it: the estimate on the stored seeds with its 95% interval over seeds
+// (src/results/seed_statistics: t for a mean, Welch for a difference of means, exact
+// Clopper-Pearson for a share of seeds, the expanded percentile bootstrap for anything else), and
+// a three-way verdict: "holds" when the whole interval satisfies the criterion, "does not hold"
+// when none of it does, "inconclusive at 5 seeds" otherwise (with how many seeds would decide it,
+// for the interval actually used). Each check is made at the paper's seeds 1-5 and at seeds 1-10
+// (kLaterSeeds added; "not run" until one of them is stored). A check whose runs or columns are
+// not all stored says so instead of guessing.
 #pragma once
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "results/results_table.hpp"
@@ -21,9 +27,17 @@ struct ClaimCheck {
   std::string criterion;  // the measurable test we apply
   std::string measured;   // the estimate, its interval and the numbers behind it
   std::string verdict;    // "holds", "does not hold", "inconclusive at 5 seeds ...", "not run"
+  std::string measured10;  // the same at seeds 1-10 ("" when not run)
+  std::string verdict10;
 };
 
-// One of the package's choices against the authors' (issue 9): the default configuration and
+// The seeds added to the paper's five for the second column of verdicts.
+inline const std::vector<int> kLaterSeeds = {6, 7, 8, 9, 10};
+
+// The paper's statements that no check decides, each with why (results/claims.md lists them).
+std::vector<std::pair<std::string, std::string>> unchecked_statements();
+
+// One of the package's choices against the authors': the default configuration and
 // the variant that makes the authors' choice, compared on final reward, loss and entropy.
 struct AblationCheck {
   std::string choice;    // what the variant changes, in words
@@ -61,7 +75,13 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
 // provisional (...)" (without a final period).
 std::string verdict_summary(const std::vector<ClaimCheck>& checks);
-std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {});
+// `coverage` (optional): the coverage study of the intervals (seed_statistics), shown at the end.
+std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {},
+                            const std::string& coverage = "");
+// The checks' table of that report, only the rows of `claims` (all when empty); the
+// statements no check decides, as a table.
+std::string claims_table_markdown(const std::vector<ClaimCheck>& checks, const std::vector<std::string>& claims);
+std::string unchecked_markdown();
 // The ablations' table of that report (also a block of REPRODUCE.md, src/results/report.hpp).
 std::string ablations_markdown(const std::vector<AblationCheck>& ablations);
 // The same rows as LaTeX longtables (booktabs), for paper/article.tex.

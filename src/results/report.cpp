@@ -131,11 +131,14 @@ std::string verdicts_block(const Args& args, const ReportSources& s) {
   for (const auto& claim : args)
     if (std::none_of(s.checks.begin(), s.checks.end(), [&](const ClaimCheck& c) { return c.claim == claim; }))
       throw std::invalid_argument("verdicts: no check of claim '" + claim + "'");
-  std::string md = header({"claim", "statement", "criterion", "measured", "verdict"});
-  for (const auto& c : s.checks)
-    if (std::find(args.begin(), args.end(), c.claim) != args.end())
-      md += row({c.claim, c.what, c.criterion, c.measured, "**" + c.verdict + "**"});
-  return md;
+  return claims_table_markdown(s.checks, args);
+}
+
+// coverage: the coverage study of the intervals, as results/claims.md ends with it.
+std::string coverage_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("coverage", args);
+  if (s.coverage.empty()) throw std::invalid_argument("coverage: the coverage study was not computed");
+  return s.coverage;
 }
 
 // final-values CONFIG...: each configuration's final values over its stored seeds.
@@ -369,6 +372,7 @@ using Renderer = std::string (*)(const Args&, const ReportSources&);
 const std::map<std::string, Renderer>& renderers() {
   static const std::map<std::string, Renderer> kinds = {{"summary", summary_block},
                                                          {"verdicts", verdicts_block},
+                                                         {"coverage", coverage_block},
                                                          {"final-values", final_values_block},
                                                          {"sweep", sweep_block},
                                                          {"cost", cost_block},

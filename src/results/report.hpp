@@ -12,7 +12,10 @@
 // FILE` says which blocks differ from that, writing nothing. The kinds:
 //
 //   summary                the verdict counts of results/claims.md, as one line;
-//   verdicts CLAIM...      the rows of those claims' checks (C1 C3 ...): statement, measured, verdict;
+//   verdicts CLAIM...      the rows of those claims' checks (C1 C3 ...): statement, criterion,
+//                          measured and verdict at seeds 1-5, verdict at seeds 1-10;
+//   coverage               how often each interval covers at five seeds (seed_statistics'
+//                          coverage_study, a fixed stream), a table and its legend;
 //   final-values CONFIG... a row per configuration: the final reward (mean ± std over its stored
 //                          seeds, and per seed), evaluation reward, loss, entropy and KL;
 //   sweep ENV              the grid of `make sweep` for one environment: seed 1's final reward per
@@ -39,6 +42,7 @@ struct ReportSources {
   const std::vector<ClaimCheck>& checks;
   const std::vector<AblationCheck>& ablations;
   const ClaimInputs& inputs;
+  std::string coverage = "";  // coverage_markdown(coverage_study()), for the coverage block
 };
 
 // A Markdown file cut at its markers: plain text (outside the blocks, and the marker lines

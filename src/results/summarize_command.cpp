@@ -1,14 +1,16 @@
 // `micarl summarize`: what the figures and the report read from the stored runs.
 //   micarl summarize --out MEAN.csv RUN.csv...
-//       the mean curve of one configuration's seeds, row by row (mean, std and the bootstrap
-//       interval of the mean), and on standard output each measured column's final value per
-//       seed with its mean, median, IQM and 95% bootstrap interval;
+//       the mean curve of one configuration's seeds, row by row (mean, std and the 95% Student-t
+//       interval of the mean, what `make figures BAND=ci` shades), and on standard output each
+//       measured column's final value per seed with its mean, median, IQM and the t interval of
+//       the mean;
 //   micarl summarize --compare X_DIR Y_DIR
-//       two configurations' final values compared: X - Y and P(X > Y) with their intervals;
+//       two configurations' final values compared: X - Y with Welch's interval and P(X > Y) with
+//       its expanded percentile bootstrap interval;
 //   micarl summarize --final FINAL.csv [--seeds-out SEEDS.csv] [--latex TABLE.tex] [--results DIR]
 //       the final values of every configuration stored under DIR/runs: one row per
-//       configuration in FINAL.csv (mean, median, IQM, and the 95% bootstrap intervals of the
-//       mean and of the IQM), one row per seed in SEEDS.csv (for the final-value figure).
+//       configuration in FINAL.csv (mean, median, IQM, the 95% t interval of the mean and the
+//       expanded percentile bootstrap interval of the IQM), one row per seed in SEEDS.csv (for the final-value figure).
 #include <boost/program_options.hpp>
 #include <algorithm>
 #include <cmath>
@@ -66,7 +68,7 @@ void print_final_values(const std::string& config, const std::vector<ResultsTabl
     if (!f.defined) continue;
     std::string seeds;
     for (double x : f.per_run) seeds += " " + csv_number(x);
-    std::printf("  %-11s per run%s | mean %s, median %s, IQM %s, 95%% interval of the mean [%s, %s]\n", column.c_str(),
+    std::printf("  %-11s per run%s | mean %s, median %s, IQM %s, 95%% t interval of the mean [%s, %s]\n", column.c_str(),
                 seeds.c_str(), csv_number(f.summary.mean).c_str(), csv_number(f.summary.median).c_str(),
                 csv_number(f.summary.iqm).c_str(), csv_number(f.summary.mean_interval.low).c_str(),
                 csv_number(f.summary.mean_interval.high).c_str());
@@ -136,7 +138,8 @@ void print_comparison(const std::string& x_dir, const std::string& y_dir) {
     if (files.empty()) throw std::invalid_argument("--compare: no seedK.csv in " + dir);
     for (const auto& [seed, path] : files) runs->push_back(read_results(path));
   }
-  std::printf("X = %s (%zu runs), Y = %s (%zu runs): final values, X - Y and P(X > Y), 95%% bootstrap intervals\n",
+  std::printf("X = %s (%zu runs), Y = %s (%zu runs): final values, X - Y (95%% Welch interval) and P(X > Y) (95%% "
+              "expanded percentile bootstrap interval)\n",
               x_dir.c_str(), x.size(), y_dir.c_str(), y.size());
   for (const auto& column : kFinalColumns) {
     const FinalColumn fx = final_column(x, column), fy = final_column(y, column);
@@ -147,6 +150,27 @@ void print_comparison(const std::string& x_dir, const std::string& y_dir) {
                 csv_number(c.difference_interval.low).c_str(), csv_number(c.difference_interval.high).c_str(),
                 csv_number(c.improvement).c_str(), csv_number(c.improvement_interval.low).c_str(),
                 csv_number(c.improvement_interval.high).c_str());
+  }
+}
+
+// The mean curve's NAME_ci_low and NAME_ci_high, row by row: the Student-t interval of the mean
+// over the runs where the figure exists (NaN below two), which covers at five seeds where the
+// percentile bootstrap does not (seed_statistics' coverage study).
+void t_intervals_of_rows(const std::vector<ResultsTable>& runs, ResultsTable& mean) {
+  if (runs.empty()) return;
+  for (const auto& column : runs.front().columns) {
+    const auto low = std::find(mean.columns.begin(), mean.columns.end(), column + "_ci_low");
+    if (low == mean.columns.end()) continue;
+    const size_t at = static_cast<size_t>(low - mean.columns.begin());
+    const int k = runs.front().column(column);
+    for (size_t r = 0; r < mean.rows.size(); ++r) {
+      std::vector<double> present;
+      for (const auto& run : runs)
+        if (!std::isnan(run.rows[r][k])) present.push_back(run.rows[r][k]);
+      const Interval ci = present.size() >= 2 ? t_interval(present) : Interval{NAN, NAN};
+      mean.rows[r][at] = ci.low;
+      mean.rows[r][at + 1] = ci.high;
+    }
   }
 }
 
@@ -187,7 +211,9 @@ int summarize_command(int argc, char** argv) {
   check_output_path("--out", out, runs);  // before reading: `--out a.csv a.csv b.csv` would destroy run a
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
-  write_results(mean_over_runs(tables), out);
+  ResultsTable mean = mean_over_runs(tables);
+  t_intervals_of_rows(tables, mean);
+  write_results(mean, out);
   if (!tables.empty()) print_final_values(directory_name(runs.front()), tables);
   return 0;
 }
