@@ -183,9 +183,9 @@ TEST_CASE("a check on some of the seeds only is marked provisional, with how man
   const ClaimCheck& c = find(checks, "CartPole: DQN does not keep 500 on average");
   CHECK(c.verdict == "holds (provisional: 2 of 5 seeds)");
   CHECK(c.measured.find("seed{3,4,5}.csv") != std::string::npos);
-  // Only the checks that read DQN's CartPole runs alone have two seeds: the two shares that fall
-  // back and the mean.
-  CHECK(claims_markdown(checks).find("3 of these verdicts are provisional") != std::string::npos);
+  // Only the checks that read DQN's CartPole runs alone are made on two seeds: the share that
+  // falls back and the mean (the eval_end share is not run: no such column).
+  CHECK(claims_markdown(checks).find("2 of these verdicts are provisional") != std::string::npos);
   fs::remove_all(root);
 }
 

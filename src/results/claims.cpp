@@ -823,33 +823,25 @@ Measurement eta_against_n(Runs& r) {
 }
 
 Measurement epochs_similar(Runs& r) {
-  const Grid g = load_grid(r.inputs());
-  if (!g.missing.empty()) return grid_not_run(g);
-  std::vector<double> relative;
-  std::string per_env;
-  int differ = 0, learn_64_only = 0, learn_128_only = 0;
-  for (const auto& env : environment_ids()) {
-    int here = 0;
-    for (int n : kSweepN)
-      for (const auto& eta : kSweepEta) {
-        const double a = g.at(env, n, eta, 64), b = g.at(env, n, eta, 128);
-        relative.push_back(std::fabs(b - a) / std::max(1e-9, std::fabs(a)));
-        here += relative.back() > 0.1;
-        if (env == "MountainCar-v0") learn_64_only += a > -199 && b <= -199, learn_128_only += b > -199 && a <= -199;
-      }
-    differ += here;
-    per_env += (per_env.empty() ? "" : ", ") + env + " " + std::to_string(here);
+  const EpochGrid g = epoch_grid(r.inputs());
+  if (!g.complete) {
+    Measurement m;
+    m.not_run = "the sweep is not complete (for example " + g.missing + " is missing): run `make sweep`";
+    return m;
   }
-  const int cells = static_cast<int>(relative.size());
+  std::string per_env;
+  for (const auto& [env, count] : g.differ_by_env) per_env += (per_env.empty() ? "" : ", ") + env + " " + std::to_string(count);
+  const int cells = static_cast<int>(g.relative.size());
+  const std::vector<double>& relative = g.relative;
   Measurement m;
   m.method = Method::bootstrap;
   m.seeds = cells;
   m.estimate = median_of(relative);
   m.interval = expanded_bootstrap_interval({cells}, [&](const SeedDraw& d) { return median_of(pick(relative, d[0])); });
   m.label = "median relative difference";
-  m.detail = "the interval resamples the " + std::to_string(cells) + " settings; " + std::to_string(differ) + " of the " +
+  m.detail = "the interval resamples the " + std::to_string(cells) + " settings; " + std::to_string(g.differ) + " of the " +
              std::to_string(cells) + " settings differ by more than 10% (" + per_env + "); on MountainCar-v0 " +
-             std::to_string(learn_64_only) + " learn (final > -199) at E = 64 only, " + std::to_string(learn_128_only) +
+             std::to_string(g.learn_64_only) + " learn (final > -199) at E = 64 only, " + std::to_string(g.learn_128_only) +
              " at E = 128 only";
   return m;
 }
@@ -1015,6 +1007,29 @@ std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir) 
 }
 
 std::vector<std::pair<std::string, std::string>> unchecked_statements() { return unchecked(); }
+
+EpochGrid epoch_grid(const ClaimInputs& in) {
+  const Grid grid = load_grid(in);
+  EpochGrid g;
+  if (!grid.missing.empty()) {
+    g.missing = grid.missing;
+    return g;
+  }
+  g.complete = true;
+  for (const auto& env : environment_ids()) {
+    int here = 0;
+    for (int n : kSweepN)
+      for (const auto& eta : kSweepEta) {
+        const double a = grid.at(env, n, eta, 64), b = grid.at(env, n, eta, 128);
+        g.relative.push_back(std::fabs(b - a) / std::max(1e-9, std::fabs(a)));
+        here += g.relative.back() > 0.1;
+        if (env == "MountainCar-v0") g.learn_64_only += a > -199 && b <= -199, g.learn_128_only += b > -199 && a <= -199;
+      }
+    g.differ += here;
+    g.differ_by_env.push_back({env, here});
+  }
+  return g;
+}
 
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
   ClaimInputs in = given;
@@ -1268,7 +1283,30 @@ std::string report_latex(const ReportSources& sources) {
   for (const auto& env : environment_ids())
     sweep += "\\par\\medskip\\noindent\\textbf{" + env + "}\\par\n" +
              markdown_table_latex(render_block("sweep", {env}, sources));
-  return "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
+  // The C5 check on E, as numbers the article's text can quote (\gridEdiffer{} of
+  // \gridEsettings{} ...): empty until the grid is complete.
+  const EpochGrid g = epoch_grid(sources.inputs);
+  std::string grid = "% The grid's E = 64 against E = 128 (the C5 check on E); empty until the grid is stored.\n";
+  const auto macro = [&grid](const std::string& name, const std::string& value) {
+    grid += "\\newcommand{\\" + name + "}{" + value + "}\n";
+  };
+  const auto count = [&g](const std::string& env) {
+    for (const auto& [e, c] : g.differ_by_env)
+      if (e == env) return std::to_string(c);
+    return std::string("?");
+  };
+  char median[32];
+  std::snprintf(median, sizeof median, "%.2g", g.complete ? 100 * median_of(g.relative) : NAN);
+  macro("gridEsettings", g.complete ? std::to_string(g.relative.size()) : "?");
+  macro("gridEdiffer", g.complete ? std::to_string(g.differ) : "?");
+  macro("gridEdifferCartPole", count("CartPole-v1"));
+  macro("gridEdifferAcrobot", count("Acrobot-v1"));
+  macro("gridEdifferPendulum", count("Pendulum-v1"));
+  macro("gridEdifferMountainCar", count("MountainCar-v0"));
+  macro("gridElearnSixtyFourOnly", g.complete ? std::to_string(g.learn_64_only) : "?");
+  macro("gridElearnOneTwentyEightOnly", g.complete ? std::to_string(g.learn_128_only) : "?");
+  macro("gridEmedianPercent", g.complete ? median : "?");
+  return grid + "\\newcommand{\\costtable}{%\n" + markdown_table_latex(render_block("cost", {}, sources)) + "}\n" +
          "\\newcommand{\\anchortable}{%\n" +
          (std::filesystem::is_directory(anchors + "/authors-code") ? markdown_table_latex(render_block("anchors", {}, sources)) : "") +
          "}\n" + "\\newcommand{\\sweeptable}{%\n" + sweep + "}\n";

@@ -70,6 +70,20 @@ inline const std::vector<int> kSweepEpochs = {64, 128};
 // "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);
 
+// The grid's E = 64 against E = 128, as the C5 check on E measures it: over the (env, n, eta)
+// settings, |final(128) - final(64)| / |final(64)|, how many differ by more than 10% (per
+// environment) and, on MountainCar, how many learn (final > -199) at one E only. `complete`
+// false (and the rest empty) until the whole grid is stored.
+struct EpochGrid {
+  bool complete = false;
+  std::string missing;                  // a missing path of the grid, when not complete
+  std::vector<double> relative;         // one per setting, environment by environment
+  int differ = 0;                       // settings with relative > 10%
+  std::vector<std::pair<std::string, int>> differ_by_env;
+  int learn_64_only = 0, learn_128_only = 0;  // MountainCar-v0
+};
+EpochGrid epoch_grid(const ClaimInputs& inputs);
+
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
 std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
