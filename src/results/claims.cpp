@@ -213,6 +213,7 @@ struct Measurement {
   double sd = NAN, sd_other = NAN;  // t: the seeds' standard deviation; Welch: both groups'
   int passes = 0;              // exact: how many seeds pass
   std::string verdict;         // Method::verdict_given: the check's own verdict
+  std::string unit = "seeds";  // what is sampled: seeds, or the grid's settings
 };
 
 // What a check reads: configurations, and the columns it needs in them.
@@ -352,7 +353,7 @@ std::string verdict_of(const Criterion& c, const Measurement& m) {
   } else if (c.rejects_all(m.interval)) {
     v = kFails;
   } else {
-    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " seeds";
+    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " " + m.unit;
     if (!std::isfinite(m.interval.high - m.interval.low)) {
       v += " (some resamples are unbounded: more seeds needed, how many is not estimated)";
     } else if (c.margin(m.estimate) == 0) {
@@ -361,9 +362,10 @@ std::string verdict_of(const Criterion& c, const Measurement& m) {
       const int n = seeds_to_decide(c, m);
       const std::string as = m.method == Method::exact ? "if the share stays " + fmt(m.estimate)
                                                        : "if the estimate and the spread stay";
-      v += n ? " (" + std::string(m.method == Method::bootstrap ? "about " : "") + std::to_string(n) +
-                   " seeds would decide it, " + as + ")"
-             : " (none: no number of seeds up to " + std::to_string(kMostSeeds) + " would decide it, " + as + ")";
+      const std::string each = m.method == Method::welch ? " of each configuration" : "";
+      v += n ? " (" + std::string(m.method == Method::bootstrap ? "about " : "") + std::to_string(n) + " " + m.unit + each +
+                   " would decide it, " + as + ")"
+             : " (none: no number of " + m.unit + " up to " + std::to_string(kMostSeeds) + " would decide it, " + as + ")";
     }
   }
   if (!m.missing.empty()) v += " (provisional: " + std::to_string(m.seeds) + " of " + std::to_string(m.wanted) + " seeds)";
@@ -712,6 +714,7 @@ void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
                    return m;
                  }
                  m.method = Method::exact;
+                 m.unit = "settings";
                  m.estimate = static_cast<double>(m.passes) / m.seeds;
                  m.interval = clopper_pearson(m.passes, m.seeds);
                  m.label = "share of settings";
@@ -835,6 +838,7 @@ Measurement epochs_similar(Runs& r) {
   const std::vector<double>& relative = g.relative;
   Measurement m;
   m.method = Method::bootstrap;
+  m.unit = "settings";
   m.seeds = cells;
   m.estimate = median_of(relative);
   m.interval = expanded_bootstrap_interval({cells}, [&](const SeedDraw& d) { return median_of(pick(relative, d[0])); });
