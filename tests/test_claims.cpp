@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "results/claims.hpp"
+#include "results/results_table.hpp"
 #include "io/run_log.hpp"
 #include "results/seed_statistics.hpp"
 
@@ -325,6 +326,17 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   CHECK(table.find("\nsweep/micarl-CartPole-v1-n10-eta5-E64,1,100,100,100,nan,nan,nan,nan,") != std::string::npos);
   const std::string seeds = micarl::testing::read_text(root + "/seeds.csv");
   CHECK(seeds.find("\nmicarl-CartPole-v1-n10-eta0.1,5,405,405,0.001,0.65,0.0001\n") != std::string::npos);
+
+  // --out: the mean curve's interval is the Student-t one (what BAND=ci shades): seeds 401..405
+  // at every row, 403 +- t_{4, 0.975} * sqrt(2.5) / sqrt(5).
+  std::string runs;
+  for (int seed = 1; seed <= 5; ++seed) runs += " " + root + "/runs/micarl-CartPole-v1-n10-eta0.1/seed" + std::to_string(seed) + ".csv";
+  REQUIRE(micarl::testing::run_shell("build/micarl summarize --out " + root + "/mean.csv" + runs + " >/dev/null") == 0);
+  const ResultsTable mean = read_results(root + "/mean.csv", ResultsKind::mean);
+  const double half = student_t_quantile(0.975, 4) * std::sqrt(2.5 / 5);
+  CHECK(mean.values("reward_ci_low")[0] == doctest::Approx(403 - half).epsilon(1e-9));
+  CHECK(mean.values("reward_ci_high")[99] == doctest::Approx(403 + half).epsilon(1e-9));
+  CHECK(mean.values("loss_ci_low")[5] == doctest::Approx(0.001));  // constant over seeds: no width
 
   // --compare: X - Y and P(X > Y) of two configurations' final values (here one against itself).
   const std::string dir = root + "/runs/micarl-CartPole-v1-n10-eta0.1";
