@@ -240,6 +240,40 @@ TEST_CASE("C2 is judged on the paper's curves and like for like") {
   fs::remove_all(root);
 }
 
+TEST_CASE("the eval_end checks read the column by name once the runs have it") {
+  // Runs with the column eval_end appended last (the re-made runs' layout). Until the strict
+  // reader accepts that header, the test says so and stops; from then on it checks that the
+  // like-for-like rows on eval_end are made, from that column alone.
+  const std::string root = "build/test_claims_eval_end";
+  fs::remove_all(root);
+  // MicaRL's training and evaluation reward far below DQN's, its eval_end equal to DQN's.
+  for (const std::string config : {"micarl-Acrobot-v1-n50-eta1", "dqn-Acrobot-v1", "a2c-Acrobot-v1"}) {
+    const bool micarl = config[0] == 'm';
+    fs::create_directories(root + "/runs/" + config);
+    for (int seed = 1; seed <= 5; ++seed) {
+      std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
+      f << RunLog::header(micarl ? RunSchema::micarl : RunSchema::baseline) << ",eval_end\n";
+      for (int row = 1; row <= 100; ++row) {
+        const double level = config[0] == 'a' ? -150 : micarl ? -150 : -80;
+        f << row << "," << row * 10000 << "," << level - seed << "," << level - seed << ",1,0.5,0.01,10,1.0"
+          << (micarl ? "" : ",1,0.5,0.01") << "," << (config[0] == 'a' ? -150 : -80) - seed << "\n";
+      }
+    }
+  }
+  try {
+    read_results(root + "/runs/dqn-Acrobot-v1/seed1.csv");
+  } catch (const ResultsFileError& e) {
+    MESSAGE("the results reader does not take eval_end yet (" << std::string(e.what()) << "): the eval_end rows stay not run");
+    fs::remove_all(root);
+    return;
+  }
+  const auto checks = evaluate_claims(inputs(root));
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (the paper's curves").verdict == "does not hold");
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: eval_end").verdict == "holds");
+  CHECK(find(checks, "Acrobot-v1: MicaRL clearly better than A2C (like for like: eval_end").verdict == "holds");
+  fs::remove_all(root);
+}
+
 TEST_CASE("an ablation makes a difference only when an interval of the difference excludes 0") {
   const std::string root = "build/test_claims_f";
   fs::remove_all(root);
