@@ -272,7 +272,7 @@ $(RESULTS)/mean/%.csv: $$(call runs_of,%) | $(MICARL)
 
 # A verdict on each claim of the paper, from whatever runs are stored (missing ones: "not run").
 # and the final value of every stored configuration: results/final.csv (mean, median, IQM and
-# the 95% bootstrap interval over seeds, a row per configuration), results/final_seeds.csv (a
+# their 95% intervals over seeds, a row per configuration), results/final_seeds.csv (a
 # row per run).
 # The generated blocks of REPRODUCE.md (src/results/report.hpp) are rewritten from the same stored runs.
 CLAIMS_ARGS = --results results --best $(foreach e,$(ENVS),$e=$(BEST_$e)) --ablation $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16)
@@ -291,7 +291,7 @@ check-report: deps
 # a configuration's mean curve from its stored seeds when they changed (a curve with fewer than
 # five says so in its key, and the missing paths go to stderr), then gnuplot draws
 # figures/NAME.png and figures/NAME.pdf (vector). Only runs, sweep, ablations and reproduce train.
-# BAND=ci shades the 95% bootstrap interval of the mean instead of the paper's +-1 std, into
+# BAND=ci shades the 95% t interval of the mean instead of the paper's +-1 std, into
 # figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
 FIGURES := zoom 4env n final seeds grid

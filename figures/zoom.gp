@@ -1,6 +1,6 @@
 # Figure "zoom" (paper Fig. 2): reward curves near their final values on CartPole-v1,
 # Acrobot-v1 and Pendulum-v1; MicaRL (training reward) vs DQN and A2C (evaluation reward);
-# mean over five seeds, shaded +-1 standard deviation (or, with band="ci", the bootstrap interval
+# mean over five seeds, shaded +-1 standard deviation (or, with band="ci", the t interval
 # of the mean: common.gp).
 load "figures/common.gp"
 eval terminal("zoom", 1500, 420, 10)

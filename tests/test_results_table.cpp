@@ -41,9 +41,9 @@ TEST_CASE("the mean over seeds: mean and population std per row, NaN skipped") {
   CHECK(mean.values("loss_mean") == std::vector<double>{1, 0.5});
   CHECK(std::isnan(mean.values("kl_mean")[0]));
   CHECK(mean.values("runs")[1] == 2);
-  // Two runs: the bootstrap means are a, b or their midpoint, so the interval is [a, b].
-  CHECK(mean.values("reward_ci_low") == std::vector<double>{1, 3});
-  CHECK(mean.values("reward_ci_high") == std::vector<double>{3, 5});
+  // Two runs: the t interval, mean ± t_{1, 0.975} s / sqrt(2) with s / sqrt(2) = 1 here.
+  CHECK(mean.values("reward_ci_low")[0] == doctest::Approx(2 - 12.7062047));
+  CHECK(mean.values("reward_ci_high")[1] == doctest::Approx(4 + 12.7062047));
   CHECK(std::isnan(mean.values("kl_ci_low")[0]));
   const auto c = write("rt_c.csv", header() + "1,10,1,nan,0.5,nan,nan,0,0.1\n");
   CHECK_THROWS_WITH_AS(mean_over_runs({read_results(a), read_results(c)}), doctest::Contains("1 rows"), ResultsFileError);

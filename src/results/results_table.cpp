@@ -199,11 +199,12 @@ ResultsTable mean_over_runs(const std::vector<ResultsTable>& runs) {
         if (!std::isnan(run.rows[r][k])) sum2 += (run.rows[r][k] - mean) * (run.rows[r][k] - mean);
       row.push_back(mean);
       row.push_back(count ? std::sqrt(sum2 / count) : NAN);
-      // The 95% bootstrap interval of that mean (src/results/seed_statistics.hpp); NaN below two runs.
+      // The 95% Student-t interval of that mean (src/results/seed_statistics.hpp: it covers at five
+      // seeds, where the percentile bootstrap does not); NaN below two runs.
       std::vector<double> present;
       for (const auto& run : runs)
         if (!std::isnan(run.rows[r][k])) present.push_back(run.rows[r][k]);
-      const Interval ci = present.size() >= 2 ? bootstrap_mean_interval(present) : Interval{NAN, NAN};
+      const Interval ci = present.size() >= 2 ? t_interval(present) : Interval{NAN, NAN};
       row.push_back(ci.low);
       row.push_back(ci.high);
     }

@@ -36,7 +36,7 @@ ResultsTable read_results(const std::string& path, ResultsKind kind = ResultsKin
 
 // The columns of the mean of runs with these columns: iteration, steps, then for each measured
 // column (every other one) NAME_mean, NAME_std (population standard deviation) and NAME_ci_low,
-// NAME_ci_high (95% bootstrap interval of the mean over the runs, NaN with fewer than two), and
+// NAME_ci_high (95% Student-t interval of the mean over the runs, NaN with fewer than two), and
 // runs.
 std::vector<std::string> mean_columns(const std::vector<std::string>& run_columns);
 

@@ -153,27 +153,6 @@ void print_comparison(const std::string& x_dir, const std::string& y_dir) {
   }
 }
 
-// The mean curve's NAME_ci_low and NAME_ci_high, row by row: the Student-t interval of the mean
-// over the runs where the figure exists (NaN below two), which covers at five seeds where the
-// percentile bootstrap does not (seed_statistics' coverage study).
-void t_intervals_of_rows(const std::vector<ResultsTable>& runs, ResultsTable& mean) {
-  if (runs.empty()) return;
-  for (const auto& column : runs.front().columns) {
-    const auto low = std::find(mean.columns.begin(), mean.columns.end(), column + "_ci_low");
-    if (low == mean.columns.end()) continue;
-    const size_t at = static_cast<size_t>(low - mean.columns.begin());
-    const int k = runs.front().column(column);
-    for (size_t r = 0; r < mean.rows.size(); ++r) {
-      std::vector<double> present;
-      for (const auto& run : runs)
-        if (!std::isnan(run.rows[r][k])) present.push_back(run.rows[r][k]);
-      const Interval ci = present.size() >= 2 ? t_interval(present) : Interval{NAN, NAN};
-      mean.rows[r][at] = ci.low;
-      mean.rows[r][at + 1] = ci.high;
-    }
-  }
-}
-
 }  // namespace
 
 int summarize_command(int argc, char** argv) {
@@ -211,9 +190,7 @@ int summarize_command(int argc, char** argv) {
   check_output_path("--out", out, runs);  // before reading: `--out a.csv a.csv b.csv` would destroy run a
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
-  ResultsTable mean = mean_over_runs(tables);
-  t_intervals_of_rows(tables, mean);
-  write_results(mean, out);
+  write_results(mean_over_runs(tables), out);
   if (!tables.empty()) print_final_values(directory_name(runs.front()), tables);
   return 0;
 }
