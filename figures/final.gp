@@ -1,6 +1,7 @@
-# Figure "final" (not in the paper; issue 9): per environment and algorithm, each seed's final
+# Figure "final" (not in the paper): per environment and algorithm, each seed's final
 # reward (its mean over the last 10 rows, the last 100 000 steps) as a point, and the
-# interquartile mean (IQM) over the seeds with its 95% stratified-bootstrap interval, as the
+# interquartile mean (IQM) over the seeds with its 95% expanded percentile bootstrap interval (the
+# percentile interval with its tails widened for small samples; results/final.csv), as the
 # library rliable draws them. The reward is the one the paper plots: MicaRL's training reward,
 # the baselines' evaluation reward. Reads results/final_seeds.csv and results/final.csv
 # (`micarl summarize --final`).
@@ -10,7 +11,7 @@ eval terminal("final", 1600, 420, 10)
 unset xlabel
 set grid noxtics ytics
 set key off
-set multiplot layout 1,4 title "final reward per seed (points) and IQM with its 95% bootstrap interval (bars)"
+set multiplot layout 1,4 title "final reward per seed (points) and IQM with its 95% expanded bootstrap interval (bars; it under-covers at 5 seeds)"
 seeds = "results/final_seeds.csv"
 final = "results/final.csv"
 envs = "CartPole-v1 Acrobot-v1 Pendulum-v1 MountainCar-v0"
