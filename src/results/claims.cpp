@@ -410,7 +410,7 @@ struct Quantity {
 };
 const Quantity kPaperCurves{"reward", "eval_reward",
                             " (the paper's curves: MicaRL's training reward, the baselines' evaluation reward)"};
-const Quantity kLikeForLike{"eval_reward", "eval_reward", " (like for like: the evaluation reward of both)"};
+const Quantity kLikeForLike{"eval_reward", "eval_reward", " (each one's evaluation reward, its own protocol: not like for like, a baseline's row averages 10 evaluations)"};
 const Quantity kEvalEnd{"eval_end", "eval_end",
                         " (like for like: eval_end, each policy at the row's end on the same 100 episodes)"};
 
@@ -589,7 +589,7 @@ void add_c1(std::vector<Check>& t, const ClaimInputs& in) {
                    "share of seeds whose " + std::string(column == "eval_end" ? "eval_end" : "evaluation reward") + " reaches >= 475 and later falls below 400 > 1/2", above(0.5),
                    [config, column](Runs& r) { return share_measure({&r(config), {column}}, falls_back(column), "share of seeds"); }});
     }
-    t.push_back({"C1", "CartPole: MicaRL does not fall back like them" + std::string(column == "eval_end" ? kEvalEnd.words : " (like for like: its evaluation reward)"),
+    t.push_back({"C1", "CartPole: MicaRL does not fall back like them" + std::string(column == "eval_end" ? kEvalEnd.words : " (its evaluation reward, its own protocol)"),
                  "share of seeds whose " + std::string(column == "eval_end" ? "eval_end" : "evaluation reward") +
                      " reaches >= 475 and later falls below 400 < 1/2",
                  below(0.5),
