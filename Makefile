@@ -428,6 +428,9 @@ test-scaleout: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/scaleout/run
 
+# The authors' own code, run at the settings where this reproduction disagrees (make authors-runs).
+include scripts/authors/authors.mk
+
 clean:
 	rm -rf build build-portable $(BUILD)
 

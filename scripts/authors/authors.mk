@@ -1,0 +1,83 @@
+# The AUTHORS' own code (github.com/riccardodv/MirrorRL, cascade_mirror_rl_fqi.py) run at the
+# settings where this package's reproduction disagrees with the paper. Included by the Makefile.
+#
+#   make authors-code    fetch their code and Gymnasium's source (git clone + checkout of the pinned
+#                        commits) into build/third-party/ (needs github.com)
+#   make authors-runs    the planned runs below, results/authors/CONFIG/seedK.csv + .provenance;
+#                        a stored run is skipped; each runs niced, one thread, checkpointed after
+#                        every iteration and resumed by running the same command again; -j2: two at once
+#   make authors-status  how far each planned run is (stored / checkpoint at iteration k / not started)
+#   make test-authors    tiny runs stopped, killed and resumed against an uninterrupted one
+#
+# Their code is not part of this package (it has no licence): it is run from AUTHORS_CODE, never
+# copied. These settings come from make's command line, e.g.
+#   make authors-runs AUTHORS_CODE=/path/to/MirrorRL GYMNASIUM=/path/to/Gymnasium
+# GYMNASIUM is the folder that holds gymnasium/ (its pure-Python classic-control environments
+# are all that is used). Python: AUTHORS_PYTHON with torch, numpy, pandas (Debian: python3-torch).
+
+AUTHORS_CODE      = build/third-party/MirrorRL
+GYMNASIUM         = build/third-party/Gymnasium
+AUTHORS_COMMIT    = 0034aa6f9c4753044eb7aa1b6189ec2f1524d969
+GYMNASIUM_COMMIT  = 3f0476a8cc224dcce2167cc4b6971ae0f04d5cfc
+AUTHORS_CODE_URL  = https://github.com/riccardodv/MirrorRL.git
+GYMNASIUM_URL     = https://github.com/Farama-Foundation/Gymnasium.git
+AUTHORS_PYTHON    = /usr/bin/python3
+AUTHORS_RESULTS   = results/authors
+AUTHORS_LOGS      = build/authors-logs
+AUTHORS_NICE      = nice -n 19
+# Their own grid's seeds (main() of cascade_mirror_rl_fqi.py).
+AUTHORS_SEEDS     = 1 11 100 1001 2999
+
+# $(call authors_config,ENV,N,ETA,ITERATIONS,SEEDS): runs results/authors/authors-ENV-nN-etaETA/seedK.csv
+# with the paper's settings (10 000 samples and 10 000 gradient steps per iteration, batch 64,
+# lr 1e-3, replay memory 10 000, gamma 0.99, max_epoch 100), stopped after ITERATIONS iterations.
+# Pendulum-v1 is their DiscretePendulum (torques -2, 0, 2).
+authors_runs :=
+define authors_config
+authors_runs += $(foreach s,$5,$(AUTHORS_RESULTS)/authors-$1-n$2-eta$3/seed$s.csv)
+$(foreach s,$5,$(eval authors_args_$(AUTHORS_RESULTS)/authors-$1-n$2-eta$3/seed$s.csv := \
+  --env $(if $(filter Pendulum-v1,$1),DiscretePendulum,$1) --n $2 --eta $3 --seed $s --max-epoch 100 --iterations $4))
+endef
+# The plan, in this order: (a) MountainCar n = 10, eta 1 and 5, their five seeds; (b) MountainCar
+# n = 50, eta 0.1, three seeds; (c) Acrobot n = 50 eta 1 and discrete Pendulum n = 50 eta 0.1,
+# two seeds, 20 iterations (a complete run of 20 rows; their provenance says so).
+$(eval $(call authors_config,MountainCar-v0,10,1,100,$(AUTHORS_SEEDS)))
+$(eval $(call authors_config,MountainCar-v0,10,5,100,$(AUTHORS_SEEDS)))
+$(eval $(call authors_config,MountainCar-v0,50,0.1,100,1 11 100))
+$(eval $(call authors_config,Acrobot-v1,50,1,20,1 11))
+$(eval $(call authors_config,Pendulum-v1,50,0.1,20,1 11))
+
+authors_harness = env OMP_NUM_THREADS=1 $(AUTHORS_PYTHON) scripts/authors/run.py --code '$(AUTHORS_CODE)' \
+  --gymnasium '$(GYMNASIUM)' --authors-commit $(AUTHORS_COMMIT) --gymnasium-commit $(GYMNASIUM_COMMIT)
+
+.PHONY: authors-runs authors-status authors-code test-authors
+authors-runs: $(authors_runs)
+
+# One run: its log (appended to by every process of the run) in build/authors-logs/.
+$(authors_runs): $(AUTHORS_RESULTS)/%.csv:
+	@command -v $(AUTHORS_PYTHON) >/dev/null || { echo "authors-runs: AUTHORS_PYTHON=$(AUTHORS_PYTHON) not found" >&2; exit 2; }
+	@mkdir -p $(AUTHORS_LOGS) $(@D)
+	@log=$(AUTHORS_LOGS)/$(subst /,-,$*).log; echo "authors-runs: $* starts (log: $$log)"; \
+	  $(AUTHORS_NICE) $(authors_harness) --out $@ $(authors_args_$@) \
+	    >> $$log 2>&1 || { rc=$$?; grep -v 'grad_steps' $$log | tail -n 5 >&2; \
+	    echo "authors-runs: $* failed (exit $$rc); log: $$log" >&2; exit 2; }; \
+	  echo "authors-runs: $@ stored"
+
+authors-status:
+	@$(foreach r,$(authors_runs),$(authors_harness) --out $r $(authors_args_$r) --status 2>&1 | tail -n 1;)
+
+# Fetch their code and Gymnasium at the pinned commits (skipped when a checkout at that commit is there).
+authors-code:
+	@fetch() { dir=$$1; url=$$2; commit=$$3; var=$$4; \
+	  if [ -d "$$dir/.git" ] && [ "$$(git -C "$$dir" rev-parse HEAD)" = "$$commit" ]; then echo "authors-code: $$dir is at $$commit"; return 0; fi; \
+	  if [ -e "$$dir" ]; then echo "authors-code: $$dir exists and is not a checkout of $$commit; remove it or pass $$var=DIR" >&2; return 2; fi; \
+	  mkdir -p "$$(dirname "$$dir")"; rm -rf "$$dir.tmp"; \
+	  if git clone --quiet "$$url" "$$dir.tmp" && git -C "$$dir.tmp" checkout --quiet "$$commit"; then mv "$$dir.tmp" "$$dir"; echo "authors-code: $$dir at $$commit"; \
+	  else rm -rf "$$dir.tmp"; echo "authors-code: cannot fetch $$url at $$commit (no network?); pass $$var=DIR (a copy at that commit)" >&2; return 2; fi; }; \
+	fetch '$(AUTHORS_CODE)' '$(AUTHORS_CODE_URL)' $(AUTHORS_COMMIT) AUTHORS_CODE && \
+	fetch '$(GYMNASIUM)' '$(GYMNASIUM_URL)' $(GYMNASIUM_COMMIT) GYMNASIUM
+
+# Given paths (make's command line) are required: missing ones fail the test; otherwise a skip.
+test-authors:
+	@$(AUTHORS_PYTHON) tests/authors/test_authors_runs.py '$(AUTHORS_CODE)' '$(GYMNASIUM)' \
+	  $(if $(filter command%,$(origin AUTHORS_CODE) $(origin GYMNASIUM)),--required)
