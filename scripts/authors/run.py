@@ -444,8 +444,9 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
         ("columns", "reward = their average_reward (mean return of the last 20 finished training episodes, "
                     "nan before the first); loss = their q_error_train (mean squared TD residual of the last epoch); "
                     "entropy = their entropy (of the new policy, mean over the replay memory's states, divided by log|A|); "
-                    "kl = their kl times |A| (KL(old || new) summed over actions, mean over the replay memory's "
-                    "states; 1e-12 added to both distributions, as theirs; theirs is averaged over actions); steps = their total_ts; "
+                    "kl = their kl times |A|: KL(new || old) = sum_a new(a) log(new(a)/old(a)) summed over actions, "
+                    "mean over the replay memory's states, 1e-12 added to both distributions as theirs does "
+                    "(their kl is that averaged over actions); steps = their total_ts; "
                     "hidden = cascade_qfunc.nb_hidden; seconds = wall time of the iteration; eval_reward = nan "
                     "(their code has no evaluation)"),
     ]
