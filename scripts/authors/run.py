@@ -380,6 +380,25 @@ def main(argv):
     return 0
 
 
+def blas_library():
+    """The BLAS library torch's process has mapped (Debian's libblas3 is the reference BLAS)."""
+    try:
+        libs = sorted({l.split()[-1] for l in open("/proc/self/maps") if "blas" in l.split()[-1].lower()})
+        return " ".join(os.path.realpath(x) for x in libs) or "unknown"
+    except OSError:
+        return "unknown"
+
+
+def cpu_model():
+    try:
+        for l in open("/proc/cpuinfo"):
+            if l.startswith("model name"):
+                return l.split(":", 1)[1].strip() + f" ({os.cpu_count()} cores)"
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
 def now():
     return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
@@ -416,6 +435,8 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
         ("numpy", np.__version__),
         ("pandas", pandas.__version__),
         ("threads", f"1 (torch.set_num_threads(1), OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')})"),
+        ("blas", blas_library()),
+        ("cpu", cpu_model()),
         ("env_id", a.env),
         ("nb_add_neurone_per_iter", a.n),
         ("eta", repr(a.eta)),
@@ -435,7 +456,8 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
                     "yes, from its checkpoint at iteration " + ", ".join(str(p["start_iteration"]) for p in procs[1:])),
         ("processes", "; ".join(f"{p['started']} pid {p['pid']} on {p['host']} from iteration {p['start_iteration']}"
                                 for p in procs)),
-        ("wall_seconds", fmt(state["wall_seconds"], 6) + " (sum of the iterations' seconds column)"),
+        ("wall_seconds", fmt(state["wall_seconds"], 6) + " (sum of the iterations' seconds column; an iteration "
+                          "interrupted and redone counts once)"),
         ("finished", now()),
         ("command", " ".join(shlex.quote(x) for x in [sys.executable, "scripts/authors/run.py"] + sys.argv[1:])),
         ("final_model_sha256", msha),
