@@ -177,6 +177,11 @@ def main(argv):
     if not os.path.isfile(os.path.join(gym_dir, "gymnasium", "__init__.py")):
         die(f"GYMNASIUM={a.gymnasium}: no gymnasium/__init__.py there; `make authors-code` fetches it, "
             "or pass GYMNASIUM=DIR (the folder that holds gymnasium/)")
+    out = os.path.abspath(a.out)
+    base = out[:-4] if out.endswith(".csv") else out
+    if a.status and (os.path.exists(out) or not os.path.exists(base + ".checkpoint")):
+        print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
+        return 0
     if os.path.isdir(os.path.join(code, ".git")):
         import subprocess
         head = subprocess.run(["git", "-C", code, "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
@@ -192,8 +197,6 @@ def main(argv):
     sys.path[:0] = [code, STANDINS, gym_dir]
     torch.set_num_threads(1)
 
-    out = os.path.abspath(a.out)
-    base = out[:-4] if out.endswith(".csv") else out
     ckpt_path, prov_path, lock_path = base + ".checkpoint", base + ".provenance", base + ".lock"
     their_sha = sha256_files([os.path.join(code, f) for f in THEIR_FILES], code)
     tag = settings_tag(a, their_sha)
