@@ -235,7 +235,7 @@ def main(argv):
     import rl_tools
     from ray import tune
 
-    me = {"harness_sha256": harness_sha256(), "started": now(), "pid": os.getpid(),
+    me = {"harness_sha256": harness_sha256(), "package": package_commit(), "started": now(), "pid": os.getpid(),
           "host": socket.gethostname(), "start_iteration": 0 if ck is None else ck["iteration"]}
     state = {"rows": [] if ck is None else ck["rows"], "iteration": 0 if ck is None else ck["iteration"],
              "wall_seconds": 0.0 if ck is None else ck["wall_seconds"],
@@ -383,6 +383,21 @@ def main(argv):
     return 0
 
 
+def package_commit():
+    """This package's commit (git HEAD) and whether scripts/authors/ differs from it, or 'unknown'."""
+    import subprocess
+    root = os.path.dirname(os.path.dirname(HERE))
+    try:
+        head = subprocess.run(["git", "-C", root, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=30)
+        dirty = subprocess.run(["git", "-C", root, "status", "--porcelain", "--", "scripts/authors"],
+                               capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    if head.returncode != 0:
+        return "unknown (not a git checkout)"
+    return head.stdout.strip() + (" with uncommitted changes in scripts/authors" if dirty.stdout.strip() else "")
+
+
 def blas_library():
     """The BLAS library torch's process has mapped (Debian's libblas3 is the reference BLAS)."""
     try:
@@ -423,6 +438,7 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
     shas = sorted({p["harness_sha256"] for p in procs})
     no_return = [r["iteration"] for r in rows if not math.isfinite(r["reward"])]
     prov = [
+        ("stored_as", a.out),
         ("what", "the authors' own code: run(config) of cascade_mirror_rl_fqi.py, called by scripts/authors/run.py "
                  "through our stand-ins for gym (old API over Gymnasium's classic-control environments) and ray.tune"),
         ("authors_code", "github.com/riccardodv/MirrorRL"),
@@ -431,6 +447,8 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
         ("gymnasium_commit", a.gymnasium_commit),
         ("gymnasium_sha256", sha256_files(tree_py_files(os.path.join(os.path.abspath(a.gymnasium), "gymnasium")),
                                           os.path.abspath(a.gymnasium)) + " (of gymnasium/**/*.py)"),
+        ("package_commit", " ; ".join(sorted({p.get("package", "unknown") for p in procs}))
+                           + " (this package's git HEAD when each process of the run started)"),
         ("harness_sha256", " ".join(shas) + " (scripts/authors/run.py and scripts/authors/standins/**/*.py"
                            + ("; CHANGED between the processes of this run" if len(shas) > 1 else "") + ")"),
         ("python", platform.python_version()),
@@ -455,8 +473,8 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
         ("stopped_early", (f"yes: --iterations {a.iterations} of max_epoch {a.max_epoch}; a complete run of "
                            f"{len(rows)} iterations (their first iterations do not depend on max_epoch)")
                           if a.iterations < a.max_epoch else "no"),
-        ("resumed", "no" if len(procs) == 1 else
-                    "yes, from its checkpoint at iteration " + ", ".join(str(p["start_iteration"]) for p in procs[1:])),
+        ("resumed_from_checkpoint", "no" if len(procs) == 1 else
+                    "yes, at iteration " + ", ".join(str(p["start_iteration"]) for p in procs[1:])),
         ("processes", "; ".join(f"{p['started']} pid {p['pid']} on {p['host']} from iteration {p['start_iteration']}"
                                 for p in procs)),
         ("wall_seconds", fmt(state["wall_seconds"], 6) + " (sum of the iterations' seconds column; an iteration "

@@ -147,8 +147,8 @@ def run_tests(code, gym, tmp):
     bad = strict_schema(ref, 3)
     check("its CSV has our schema: header, 3 rows, finite numbers or nan, a final newline", bad is None, bad)
     ref_rows, ref_sha, prov = numbers(ref)
-    check("its provenance names the commits, versions, resumed = no, 3 iterations",
-          prov.get("resumed") == "no" and prov.get("iterations_reached") == "3" and "torch" in prov
+    check("its provenance names the commits, versions, resumed_from_checkpoint = no, 3 iterations",
+          prov.get("resumed_from_checkpoint") == "no" and prov.get("iterations_reached") == "3" and "torch" in prov
           and len(prov.get("authors_code_commit", "")) == 40 and ref_sha is not None, str(prov)[:300])
     check("no checkpoint or lock is left beside a finished run",
           not os.path.exists(j("ref", "seed1.checkpoint")) and not os.path.exists(j("ref", "seed1.lock")))
@@ -175,8 +175,8 @@ def run_tests(code, gym, tmp):
         check("stopped + resumed = uninterrupted: every column but seconds", rows == ref_rows,
               f"\n  ref {ref_rows}\n  got {rows}")
         check("stopped + resumed = uninterrupted: the final network's sha256", sha == ref_sha, f"{sha} vs {ref_sha}")
-        check("its provenance says it resumed at iteration 1", prov.get("resumed", "").startswith("yes") and
-              "iteration 1" in prov.get("resumed", ""), prov.get("resumed"))
+        r = prov.get("resumed_from_checkpoint", "")
+        check("its provenance says it resumed at iteration 1", r.startswith("yes") and "iteration 1" in r, r)
 
     # 3. SIGKILL in the middle of iteration 2 (after the checkpoint of iteration 1), then resume.
     out = j("kill", "seed1.csv")
