@@ -325,10 +325,11 @@ def main(argv):
 
     fqi.Sampler, fqi.CascadeQ, fqi.update_logging_stats = ResumableSampler, cascade_q, update_logging_stats
 
-    clock = {"t": time.time()}
+    clock = {"t": time.time(), "cpu": time.process_time()}
 
     def on_report(metrics, frame):
         seconds = time.time() - clock["t"]
+        cpu_seconds = time.process_time() - clock["cpu"]
         loc = frame.f_locals
         sampler, net = loc["env_sampler"], loc["cascade_qfunc"]
         nb_act = int(loc["nb_act"])
@@ -337,7 +338,7 @@ def main(argv):
         row = {"iteration": it, "steps": int(loc["total_ts"]), "reward": float(metrics["average_reward"]),
                "eval_reward": float("nan"), "loss": float(metrics["q_error_train"]),
                "entropy": float(metrics["entropy"]), "kl": float(metrics["kl"]) * nb_act,
-               "kl_theirs": float(metrics["kl"]), "hidden": int(net.nb_hidden), "seconds": seconds,
+               "kl_theirs": float(metrics["kl"]), "hidden": int(net.nb_hidden), "seconds": seconds, "cpu_seconds": cpu_seconds,
                "episodes": len(loc["returns_list"])}
         state["rows"].append(row)
         state["wall_seconds"] += seconds
@@ -355,7 +356,7 @@ def main(argv):
         buf = io.BytesIO()
         torch.save(ckpt, buf)
         atomic_write(ckpt_path, buf.getvalue())
-        print(f"authors-run: {a.out}: iteration {it}/{a.iterations} done in {seconds:.1f} s "
+        print(f"authors-run: {a.out}: iteration {it}/{a.iterations} done in {seconds:.1f} s ({cpu_seconds:.1f} s CPU) "
               f"(reward {row['reward']:.4g}, hidden {row['hidden']}); checkpoint written, "
               + ("an episode in progress" if sampler.last_transition is not None and not bool(sampler.last_transition[3])
                  else "at an episode's end"), flush=True)
@@ -366,7 +367,7 @@ def main(argv):
             print(f"authors-run: --stop-after {a.stop_after}: stopping with the checkpoint of iteration {it}")
             sys.stdout.flush()
             os._exit(3)
-        clock["t"] = time.time()
+        clock["t"], clock["cpu"] = time.time(), time.process_time()
 
     tune.set_report_hook(on_report)
     config = {"env_id": a.env, "max_epoch": a.max_epoch - state["iteration"], "nb_samp_per_iter": a.samples,
@@ -479,6 +480,12 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
                                 for p in procs)),
         ("wall_seconds", fmt(state["wall_seconds"], 6) + " (sum of the iterations' seconds column; an iteration "
                           "interrupted and redone counts once)"),
+        ("cpu_seconds", (fmt(sum(r["cpu_seconds"] for r in rows), 6) + " (this process's CPU time summed over the "
+                         "iterations: what the run costs on one core, whatever else ran beside it)")
+                        if all("cpu_seconds" in r for r in rows) else
+                        f"{fmt(sum(r.get('cpu_seconds', 0.0) for r in rows), 6)} for the "
+                        f"{sum('cpu_seconds' in r for r in rows)} iterations that measured it; not known for "
+                        f"{sum('cpu_seconds' not in r for r in rows)} iterations run by an earlier harness"),
         ("finished", now()),
         ("command", " ".join(shlex.quote(x) for x in [sys.executable, "scripts/authors/run.py"] + sys.argv[1:])),
         ("final_model_sha256", msha),
