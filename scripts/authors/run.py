@@ -242,7 +242,10 @@ def main(argv):
              "processes": ([] if ck is None else ck["processes"]) + [me]}
     if ck is not None:
         print(f"authors-run: resuming {a.out} from its checkpoint at iteration {ck['iteration']}")
-    if state["iteration"] >= a.iterations:
+    if state["iteration"] > a.iterations:
+        die(f"{ckpt_path} is at iteration {state['iteration']}, past --iterations {a.iterations}: its network is "
+            f"not that of iteration {a.iterations}; run with --iterations >= {state['iteration']}")
+    if state["iteration"] == a.iterations:
         finish(a, out, prov_path, ckpt_path, state, ck["model_sha256"], their_sha)
         return 0
 
