@@ -7,6 +7,7 @@
 #                        a stored run is skipped; each runs niced, one thread, checkpointed after
 #                        every iteration and resumed by running the same command again; -j2: two at once
 #   make authors-status  how far each planned run is (stored / checkpoint at iteration k / not started)
+#   make authors-openblas  Debian's OpenBLAS unpacked into build/openblas, for AUTHORS_BLAS= (faster)
 #   make test-authors    tiny runs stopped, killed and resumed against an uninterrupted one
 #
 # Their code is not part of this package (it has no licence): it is run from AUTHORS_CODE, never
@@ -22,6 +23,11 @@ GYMNASIUM_COMMIT  = 3f0476a8cc224dcce2167cc4b6971ae0f04d5cfc
 AUTHORS_CODE_URL  = https://github.com/riccardodv/MirrorRL.git
 GYMNASIUM_URL     = https://github.com/Farama-Foundation/Gymnasium.git
 AUTHORS_PYTHON    = /usr/bin/python3
+# AUTHORS_BLAS: a folder with another libblas.so.3 for torch (LD_LIBRARY_PATH), e.g. OpenBLAS from
+# `make authors-openblas`; empty: the system's BLAS. It changes roundings (and speed), so it is
+# part of a checkpoint's tag and of the provenance.
+AUTHORS_BLAS      =
+AUTHORS_OPENBLAS  = build/openblas
 AUTHORS_RESULTS   = results/authors
 AUTHORS_LOGS      = build/authors-logs
 AUTHORS_NICE      = nice -n 19
@@ -47,10 +53,10 @@ $(eval $(call authors_config,MountainCar-v0,50,0.1,100,1 11 100))
 $(eval $(call authors_config,Acrobot-v1,50,1,20,1 11))
 $(eval $(call authors_config,Pendulum-v1,50,0.1,20,1 11))
 
-authors_harness = env OMP_NUM_THREADS=1 $(AUTHORS_PYTHON) scripts/authors/run.py --code '$(AUTHORS_CODE)' \
+authors_harness = env OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(if $(AUTHORS_BLAS),LD_LIBRARY_PATH='$(AUTHORS_BLAS)') $(AUTHORS_PYTHON) scripts/authors/run.py --code '$(AUTHORS_CODE)' \
   --gymnasium '$(GYMNASIUM)' --authors-commit $(AUTHORS_COMMIT) --gymnasium-commit $(GYMNASIUM_COMMIT)
 
-.PHONY: authors-runs authors-status authors-code test-authors
+.PHONY: authors-runs authors-status authors-code authors-openblas test-authors
 authors-runs: $(authors_runs)
 
 # One run: its log (appended to by every process of the run) in build/authors-logs/.
@@ -77,7 +83,17 @@ authors-code:
 	fetch '$(AUTHORS_CODE)' '$(AUTHORS_CODE_URL)' $(AUTHORS_COMMIT) AUTHORS_CODE && \
 	fetch '$(GYMNASIUM)' '$(GYMNASIUM_URL)' $(GYMNASIUM_COMMIT) GYMNASIUM
 
+# Debian's OpenBLAS (libopenblas0-pthread), unpacked into build/openblas without installing it (the
+# system's BLAS stays as it is): then pass the AUTHORS_BLAS=... it prints. Their stored CartPole
+# runs were made with OpenBLAS; here it is 1.6 times faster than the reference BLAS at 320 units.
+authors-openblas:
+	@d=$(AUTHORS_OPENBLAS); lib=$$d/usr/lib/x86_64-linux-gnu/openblas-pthread; \
+	if [ ! -e $$lib/libblas.so.3 ]; then mkdir -p $$d && cd $$d && rm -f libopenblas0-pthread_*.deb && \
+	  apt-get download libopenblas0-pthread && dpkg -x libopenblas0-pthread_*.deb . || \
+	  { echo "authors-openblas: cannot download libopenblas0-pthread" >&2; exit 2; }; cd - >/dev/null; fi; \
+	echo "authors-openblas: pass AUTHORS_BLAS=$$(cd $$lib && pwd)"
+
 # Given paths (make's command line) are required: missing ones fail the test; otherwise a skip.
 test-authors:
-	@$(AUTHORS_PYTHON) tests/authors/test_authors_runs.py '$(AUTHORS_CODE)' '$(GYMNASIUM)' \
+	@env $(if $(AUTHORS_BLAS),LD_LIBRARY_PATH='$(AUTHORS_BLAS)') $(AUTHORS_PYTHON) tests/authors/test_authors_runs.py '$(AUTHORS_CODE)' '$(GYMNASIUM)' \
 	  $(if $(filter command%,$(origin AUTHORS_CODE) $(origin GYMNASIUM)),--required)

@@ -48,6 +48,7 @@ import sys
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 STANDINS = os.path.join(HERE, "standins")
@@ -57,7 +58,7 @@ GYMNASIUM_COMMIT = "3f0476a8cc224dcce2167cc4b6971ae0f04d5cfc"
 THEIR_FILES = ["cascade_mirror_rl_fqi.py", "cascade_mirror_rl_brm.py", "cascade_nn.py", "rl_tools.py",
                "msc_tools.py", "pendulum_discrete.py"]
 HEADER = "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds"
-CHECKPOINT_FORMAT = 1
+CHECKPOINT_FORMAT = 2
 # Only for tests/authors (negative controls: the test must see a broken resume differ).
 FAULT = os.environ.get("AUTHORS_RUN_FAULT", "")
 
@@ -150,10 +151,11 @@ def parse_args(argv):
     return a
 
 
-def settings_tag(a, their_sha):
+def settings_tag(a, their_sha, stack):
     """What decides the numbers: a checkpoint written under another tag is refused. (The
-    iteration cap is not in it: a run's first k iterations do not depend on it.)"""
-    return {"format": CHECKPOINT_FORMAT, "env_id": a.env, "nb_add_neurone_per_iter": a.n, "eta": a.eta,
+    iteration cap is not in it: a run's first k iterations do not depend on it.) `stack`: torch's
+    and NumPy's versions and the BLAS libraries (their roundings differ)."""
+    return {"format": CHECKPOINT_FORMAT, "stack": stack, "env_id": a.env, "nb_add_neurone_per_iter": a.n, "eta": a.eta,
             "seed": a.seed, "nb_samp_per_iter": a.samples, "min_grad_steps_per_iter": a.grad_steps,
             "batch_size": a.batch, "lr_model": a.lr, "max_replay_memory_size": a.memory, "gamma": a.gamma,
             "authors_code_sha256": their_sha}
@@ -199,7 +201,8 @@ def main(argv):
 
     ckpt_path, prov_path, lock_path = base + ".checkpoint", base + ".provenance", base + ".lock"
     their_sha = sha256_files([os.path.join(code, f) for f in THEIR_FILES], code)
-    tag = settings_tag(a, their_sha)
+    stack = f"torch {torch.__version__}, numpy {np.__version__}, blas: {blas_library()}"
+    tag = settings_tag(a, their_sha, stack)
 
     def load_checkpoint():
         if not os.path.exists(ckpt_path):
@@ -387,6 +390,24 @@ def main(argv):
     return 0
 
 
+def command_line():
+    """The harness's command, with the third-party folders as the make variables that give them
+    (their contents are identified by commit and sha256 above, not by where they were here)."""
+    args, out, i = sys.argv[1:], [], 0
+    names = {"--code": "$AUTHORS_CODE", "--gymnasium": "$GYMNASIUM"}
+    while i < len(args):
+        x = args[i]
+        key = x.split("=", 1)[0]
+        if key in names:
+            out.append(f"{key} {names[key]}")
+            i += 1 if "=" in x else 2
+            continue
+        out.append(shlex.quote(x))
+        i += 1
+    env = "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 " + ("LD_LIBRARY_PATH=$AUTHORS_BLAS " if os.environ.get("LD_LIBRARY_PATH") else "")
+    return env + " ".join([sys.executable, "scripts/authors/run.py"] + out)
+
+
 def package_commit():
     """This package's commit (git HEAD) and whether scripts/authors/ differs from it, or 'unknown'."""
     import subprocess
@@ -403,12 +424,19 @@ def package_commit():
 
 
 def blas_library():
-    """The BLAS library torch's process has mapped (Debian's libblas3 is the reference BLAS)."""
+    """The BLAS libraries this process has mapped (after importing torch), each with the sha256
+    of its file: Debian's libblas3 is the reference BLAS; OpenBLAS gives other roundings (and is
+    faster), so a run's BLAS is part of its checkpoint's tag."""
     try:
-        libs = sorted({l.split()[-1] for l in open("/proc/self/maps") if "blas" in l.split()[-1].lower()})
-        return " ".join(os.path.realpath(x) for x in libs) or "unknown"
+        libs = sorted({os.path.realpath(l.split()[-1]) for l in open("/proc/self/maps")
+                       if "/" in l and "blas" in os.path.basename(l.split()[-1]).lower()})
     except OSError:
         return "unknown"
+    out = []
+    for x in libs:
+        with open(x, "rb") as f:
+            out.append(f"{os.path.basename(x)} sha256 {hashlib.sha256(f.read()).hexdigest()[:16]}")
+    return "; ".join(out) or "unknown"
 
 
 def cpu_model():
@@ -460,7 +488,9 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
         ("numpy", np.__version__),
         ("pandas", pandas.__version__),
         ("threads", f"1 (torch.set_num_threads(1), OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')})"),
-        ("blas", blas_library()),
+        ("blas", blas_library() + (" (LD_LIBRARY_PATH=$AUTHORS_BLAS)" if os.environ.get("LD_LIBRARY_PATH")
+                                   else " (the system's)")),
+        ("blas_threads", f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}"),
         ("cpu", cpu_model()),
         ("env_id", a.env),
         ("nb_add_neurone_per_iter", a.n),
@@ -490,7 +520,7 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
                         f"{sum('cpu_seconds' in r for r in rows)} iterations that measured it; not known for "
                         f"{sum('cpu_seconds' not in r for r in rows)} iterations run by an earlier harness"),
         ("finished", now()),
-        ("command", " ".join(shlex.quote(x) for x in [sys.executable, "scripts/authors/run.py"] + sys.argv[1:])),
+        ("command", command_line()),
         ("final_model_sha256", msha),
         ("iterations_without_a_finished_episode", " ".join(map(str, no_return)) if no_return else "none"),
         ("non_finite_values_stored_as_nan", non_finite),

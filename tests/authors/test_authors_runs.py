@@ -150,6 +150,9 @@ def run_tests(code, gym, tmp):
     check("its provenance names the commits, versions, resumed_from_checkpoint = no, 3 iterations",
           prov.get("resumed_from_checkpoint") == "no" and prov.get("iterations_reached") == "3" and "torch" in prov
           and len(prov.get("authors_code_commit", "")) == 40 and ref_sha is not None, str(prov)[:300])
+    text = open(ref[:-4] + ".provenance").read()
+    check("the provenance names the third-party folders by variable, not by where they are here",
+          code not in text and gym not in text and "$AUTHORS_CODE" in text, text[-400:])
     check("no checkpoint or lock is left beside a finished run",
           not os.path.exists(j("ref", "seed1.checkpoint")) and not os.path.exists(j("ref", "seed1.lock")))
 
