@@ -204,23 +204,32 @@ def main(argv):
     stack = f"torch {torch.__version__}, numpy {np.__version__}, blas: {blas_library()}"
     tag = settings_tag(a, their_sha, stack)
 
-    def load_checkpoint():
+    def tag_difference(other):
+        other = other or {}
+        return "; ".join(f"{k}: checkpoint {other.get(k)!r}, this command {tag.get(k)!r}"
+                         for k in sorted(set(tag) | set(other)) if tag.get(k) != other.get(k))
+
+    def load_checkpoint(for_status=False):
         if not os.path.exists(ckpt_path):
             return None
         ck = torch.load(ckpt_path)
-        if ck.get("tag") != tag:
-            die(f"{ckpt_path} is the checkpoint of another command:\n  it has  {ck.get('tag')}\n  this is {tag}\n"
-                "remove it to start this run afresh")
+        if ck.get("tag") != tag and not for_status:
+            die(f"{ckpt_path} was written by another command or software stack, so it is not resumed:\n  "
+                + tag_difference(ck.get("tag")).replace("; ", "\n  ") +
+                "\nrun the command it was written by (the same settings, AUTHORS_BLAS, torch), "
+                "or remove it to start this run over")
         return ck
 
     if a.status:
         if os.path.exists(out):
             print(f"{a.out}: stored")
         else:
-            ck = load_checkpoint()
+            ck = load_checkpoint(for_status=True)
             print(f"{a.out}: " + ("not started" if ck is None else
                   f"checkpoint at iteration {ck['iteration']} of {a.iterations}, "
-                  f"{ck['wall_seconds']:.0f} s so far, {len(ck['processes'])} process(es)"))
+                  f"{ck['wall_seconds']:.0f} s so far, {len(ck['processes'])} process(es)"
+                  + ("" if ck.get("tag") == tag else
+                     f" (written by another command or stack: {tag_difference(ck.get('tag'))})")))
         return 0
     if os.path.exists(out):
         print(f"authors-run: {a.out} is stored; nothing to do")

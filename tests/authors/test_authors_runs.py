@@ -227,7 +227,7 @@ def run_tests(code, gym, tmp):
              "--samples", "500", "--grad-steps", "200", "--memory", "1000"]
     rc = run(harness(code, gym, out, settings=other), j("other2.log"))
     check("a checkpoint written with another eta is refused (exit 2), not resumed",
-          rc == 2 and "another command" in log_text(j("other2.log")) and not os.path.exists(out)
+          rc == 2 and "another command" in log_text(j("other2.log")) and "eta" in log_text(j("other2.log")) and not os.path.exists(out)
           and os.path.exists(j("other", "seed1.checkpoint")), f"exit {rc}")
 
     # 6. The other environments of the plan: their env classes pickle and resume (1 of 2 iterations).
