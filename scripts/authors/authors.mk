@@ -7,7 +7,7 @@
 #                        a stored run is skipped; each runs niced, one thread, checkpointed after
 #                        every iteration and resumed by running the same command again; -j2: two at once
 #   make authors-status  how far each planned run is (stored / checkpoint at iteration k / not started)
-#   make authors-openblas  Debian's OpenBLAS unpacked into build/openblas, for AUTHORS_BLAS= (faster)
+#   make authors-openblas  Debian's OpenBLAS unpacked into build/openblas; AUTHORS_BLAS then defaults to it
 #   make test-authors    tiny runs stopped, killed and resumed against an uninterrupted one
 #
 # Their code is not part of this package (it has no licence): it is run from AUTHORS_CODE, never
@@ -23,11 +23,13 @@ GYMNASIUM_COMMIT  = 3f0476a8cc224dcce2167cc4b6971ae0f04d5cfc
 AUTHORS_CODE_URL  = https://github.com/riccardodv/MirrorRL.git
 GYMNASIUM_URL     = https://github.com/Farama-Foundation/Gymnasium.git
 AUTHORS_PYTHON    = /usr/bin/python3
-# AUTHORS_BLAS: a folder with another libblas.so.3 for torch (LD_LIBRARY_PATH), e.g. OpenBLAS from
-# `make authors-openblas`; empty: the system's BLAS. It changes roundings (and speed), so it is
-# part of a checkpoint's tag and of the provenance.
-AUTHORS_BLAS      =
+# AUTHORS_BLAS: a folder with another libblas.so.3 for torch (LD_LIBRARY_PATH): by default the
+# OpenBLAS of `make authors-openblas` once it is there, else empty (the system's BLAS);
+# AUTHORS_BLAS= (empty) forces the system's. It changes roundings (and speed), so it is part of a
+# checkpoint's tag (a run is resumed only under the BLAS it started with) and of the provenance.
 AUTHORS_OPENBLAS  = build/openblas
+authors_openblas_lib = $(AUTHORS_OPENBLAS)/usr/lib/x86_64-linux-gnu/openblas-pthread
+AUTHORS_BLAS      = $(if $(wildcard $(authors_openblas_lib)/libblas.so.3),$(abspath $(authors_openblas_lib)))
 AUTHORS_RESULTS   = results/authors
 AUTHORS_LOGS      = build/authors-logs
 AUTHORS_NICE      = nice -n 19
@@ -84,14 +86,14 @@ authors-code:
 	fetch '$(GYMNASIUM)' '$(GYMNASIUM_URL)' $(GYMNASIUM_COMMIT) GYMNASIUM
 
 # Debian's OpenBLAS (libopenblas0-pthread), unpacked into build/openblas without installing it (the
-# system's BLAS stays as it is): then pass the AUTHORS_BLAS=... it prints. Their stored CartPole
+# system's BLAS stays as it is); AUTHORS_BLAS then defaults to it. Their stored CartPole
 # runs were made with OpenBLAS; here it is 1.6 times faster than the reference BLAS at 320 units.
 authors-openblas:
-	@d=$(AUTHORS_OPENBLAS); lib=$$d/usr/lib/x86_64-linux-gnu/openblas-pthread; \
+	@d=$(AUTHORS_OPENBLAS); lib=$(authors_openblas_lib); \
 	if [ ! -e $$lib/libblas.so.3 ]; then mkdir -p $$d && cd $$d && rm -f libopenblas0-pthread_*.deb && \
 	  apt-get download libopenblas0-pthread && dpkg -x libopenblas0-pthread_*.deb . || \
 	  { echo "authors-openblas: cannot download libopenblas0-pthread" >&2; exit 2; }; cd - >/dev/null; fi; \
-	echo "authors-openblas: pass AUTHORS_BLAS=$$(cd $$lib && pwd)"
+	echo "authors-openblas: $$(cd $$lib && pwd) (the default AUTHORS_BLAS from now on)"
 
 # Given paths (make's command line) are required: missing ones fail the test; otherwise a skip.
 test-authors:
