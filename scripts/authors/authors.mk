@@ -96,6 +96,8 @@ authors-openblas:
 	echo "authors-openblas: $$(cd $$lib && pwd) (the default AUTHORS_BLAS from now on)"
 
 # Given paths (make's command line) are required: missing ones fail the test; otherwise a skip.
+AUTHORS_DEBIAN_PACKAGES := python3-torch python3-numpy python3-pandas
 test-authors:
+	@$(MAKE) --no-print-directory DEBIAN_PACKAGES="$(AUTHORS_DEBIAN_PACKAGES)" deps
 	@env $(if $(AUTHORS_BLAS),LD_LIBRARY_PATH='$(AUTHORS_BLAS)') $(AUTHORS_PYTHON) tests/authors/test_authors_runs.py '$(AUTHORS_CODE)' '$(GYMNASIUM)' \
 	  $(if $(filter command%,$(origin AUTHORS_CODE) $(origin GYMNASIUM)),--required)
