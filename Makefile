@@ -446,6 +446,9 @@ test-scaleout: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/scaleout/run
 
+# make authors-fixture AUTHORS_CODE=DIR: the fixture of tests/test_authors_iteration.cpp, from the authors' code.
+include scripts/fixture/fixture.mk
+
 clean:
 	rm -rf build build-portable $(BUILD)
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <stdexcept>
 
 #include "io/checkpoint.hpp"
 #include "common/evaluation.hpp"
@@ -96,13 +97,12 @@ void MicaRL::collect_transitions() {
   // phi_{i-1} of every state of the iteration, one column each: the copies' current states
   // first (episodes continue across iterations), then every s' as it is reached and every reset
   // state. s' of one step is s of the next, so each state is computed once.
-  constexpr int kPad = 16;
-  store_rows_ = (network_.feature_size() + kPad - 1) / kPad * kPad;
+  store_rows_ = (network_.feature_size() + kStorePad - 1) / kStorePad * kStorePad;
   store_cols_ = samples + copies + std::max(64, samples / 8);
   if (std::size_t(store_rows_ * store_cols_) > store_.size()) {
     // Room for the last iteration's features from the start (pages are only touched as used).
     const Eigen::Index final_rows =
-        (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kPad - 1) / kPad * kPad;
+        (network_.input_size() + Eigen::Index(settings_.iterations) * settings_.block_size + kStorePad - 1) / kStorePad * kStorePad;
     // (A fresh buffer swapped in: a bad_alloc leaves the old one intact.)
     HugePageBuffer<float>(std::max(store_rows_, final_rows) * store_cols_).swap(store_);
   }
@@ -166,7 +166,10 @@ void MicaRL::collect_transitions() {
     t += steps;
   }
   steps_ += samples;
+  old_q_at_states();
+}
 
+void MicaRL::old_q_at_states() {
   // Q_{i-1} at every state, once for the whole iteration, and at each (s, a) and (s', a').
   q_old_.resize(network_.action_count(), state_count_);
   network_.q_values(state_features(), q_old_);
@@ -179,13 +182,38 @@ void MicaRL::collect_transitions() {
   }
 }
 
-void MicaRL::add_block() {
+void MicaRL::set_iteration_data(const Eigen::Ref<const Eigen::MatrixXf>& states, const Transitions& transitions) {
+  const int m = static_cast<int>(states.cols());
+  if (states.rows() != network_.input_size()) throw std::invalid_argument("set_iteration_data: one observation per column");
+  for (int k = 0; k < transitions.size(); ++k)
+    if (std::min(transitions.state[k], transitions.next_state[k]) < 0 ||
+        std::max(transitions.state[k], transitions.next_state[k]) >= m)
+      throw std::invalid_argument("set_iteration_data: a transition names a state that is not given");
+  // The store as collect_transitions() lays it out: phi_{i-1} of each state, rows padded to 16.
+  store_rows_ = (network_.feature_size() + kStorePad - 1) / kStorePad * kStorePad;
+  store_cols_ = m;
+  if (std::size_t(store_rows_ * store_cols_) > store_.size()) HugePageBuffer<float>(store_rows_ * store_cols_).swap(store_);
+  sum_old_.resize(network_.action_count(), store_cols_);
+  for (int k = 0; k < m; ++k) features().col(k).head(network_.input_size()) = states.col(k);
+  state_count_ = 0;
+  complete_columns(0, m);
+  state_count_ = m;
+  transitions_ = transitions;
+  old_q_at_states();
+}
+
+void MicaRL::start_block() {
   // The trainable part reads the store's rows (the padding rows are zero and their weights stay
   // zero: their gradient is zero).
-  const int d = network_.feature_size(), n = settings_.block_size;
-  model_ = DeltaModel<float>(static_cast<int>(store_rows_), n, network_.action_count(), settings_.activation);
+  model_ = DeltaModel<float>(static_cast<int>(store_rows_), settings_.block_size, network_.action_count(),
+                             settings_.activation);
   theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
   grad_.setZero(theta_.size());
+}
+
+void MicaRL::add_block() {
+  const int d = network_.feature_size(), n = settings_.block_size;
+  start_block();
 
   // PyTorch's default for nn.Linear(d, n): weights and bias uniform in ±1/sqrt(fan_in).
   auto w = model_.block_weights_t(theta_.data());  // one column per unit
@@ -194,7 +222,24 @@ void MicaRL::add_block() {
   for (int j = 0; j < n; ++j)
     for (int f = 0; f < d; ++f) w(f, j) = static_cast<float>(init_rng_.uniform(-bound, bound));
   for (int j = 0; j < n; ++j) b[j] = static_cast<float>(init_rng_.uniform(-bound, bound));
+  scale_block();
+}
 
+void MicaRL::add_block(const Eigen::Ref<const Eigen::MatrixXf>& initial_weights_t,
+                       const Eigen::Ref<const Eigen::VectorXf>& initial_bias) {
+  const int d = network_.feature_size(), n = settings_.block_size;
+  if (initial_weights_t.rows() != d || initial_weights_t.cols() != n || initial_bias.size() != n)
+    throw std::invalid_argument("add_block: initial weights (feature_size x n) and bias (n)");
+  start_block();
+  model_.block_weights_t(theta_.data()).topRows(d) = initial_weights_t;
+  model_.block_bias(theta_.data()) = initial_bias;
+  scale_block();
+}
+
+void MicaRL::scale_block() {
+  const int n = settings_.block_size;
+  auto w = model_.block_weights_t(theta_.data());
+  auto b = model_.block_bias(theta_.data());
   // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
   // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1. "This
   // iteration's states": every stored one, or (--scale-states s) the transitions' states s.
@@ -272,7 +317,11 @@ double MicaRL::fit_delta() {
     // Alg. 1, "obtain delta^e by SGD": one pass of Adam over shuffled minibatches (Eq. 5),
     // a fresh Adam state every epoch.
     adam_.resize(theta_.size());
-    for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
+    if (fixed_orders_.empty())
+      for (int k = count - 1; k > 0; --k) std::swap(order_[k], order_[shuffle_rng_.uniform_int(k + 1)]);
+    else
+      order_ = fixed_orders_.at(epoch - 1);  // a test's order (set_minibatch_orders)
+    if (static_cast<int>(order_.size()) != count) throw std::invalid_argument("fit_delta: an order of another length");
     double total = 0;
     for (int m = 0; m < batches; ++m) {
       for (int j = 0; j < batch; ++j) {
@@ -293,6 +342,7 @@ double MicaRL::fit_delta() {
     if (!std::isfinite(last_loss))
       throw Divergence("the loss is not finite at iteration " + std::to_string(iteration_ + 1) +
                        ", epoch " + std::to_string(epoch));
+    if (epoch_observer_) epoch_observer_(epoch, targets_, last_loss);
   }
   return last_loss;
 }
@@ -318,6 +368,25 @@ IterationResult MicaRL::iterate() {
   out.reward = returns_.mean();  // pi_i's rollouts, before the update
   add_block();
   out.loss = fit_delta();
+  finish_iteration(out);
+  return out;
+}
+
+void MicaRL::set_minibatch_orders(std::vector<std::vector<int>> orders) {
+  for (const auto& order : orders) {
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int k = 0; k < static_cast<int>(sorted.size()); ++k)
+      if (sorted[k] != k) throw std::invalid_argument("set_minibatch_orders: each order is a permutation of the transitions");
+  }
+  fixed_orders_ = std::move(orders);
+}
+
+void MicaRL::set_epoch_observer(std::function<void(int, const Eigen::VectorXf&, double)> observer) {
+  epoch_observer_ = std::move(observer);
+}
+
+void MicaRL::finish_iteration(IterationResult& out, Eigen::MatrixXf* log_old_out, Eigen::MatrixXf* log_new_out) {
   // delta^E at every state, for the statistics of the new policy below.
   delta_.resize(network_.action_count(), state_count_);
   delta_values(delta_);
@@ -339,7 +408,8 @@ IterationResult MicaRL::iterate() {
   out.kl = mean_kl(log_new, log_old);
   out.steps = steps_;
   out.hidden = network_.hidden_units();
-  return out;
+  if (log_old_out) *log_old_out = log_old;
+  if (log_new_out) *log_new_out = log_new;
 }
 
 void MicaRL::log_policy(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::Ref<Eigen::MatrixXf> out) const {

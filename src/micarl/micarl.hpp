@@ -10,6 +10,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,26 @@ class MicaRL {
   double fit_delta();
   // Alg. 1 last line: the trained block joins the network frozen, Q head += delta, sum head += Q.
   void merge();
+  // iterate()'s end, after fit_delta(): delta^E at every state, merge(), and into `out` the new
+  // policy's entropy and KL over the transitions' states s (and steps, hidden); log pi_i and
+  // log pi_{i+1} there (A x transitions) into the optional outputs.
+  void finish_iteration(IterationResult& out, Eigen::MatrixXf* log_old = nullptr, Eigen::MatrixXf* log_new = nullptr);
+
+  // --- Test hooks (tests/test_authors_iteration.cpp: an iteration on the inputs the authors'
+  // code was given). None is used by train or saved in a checkpoint. ---
+  // Instead of collect_transitions(): the iteration's states (input_size x m, one column per
+  // stored state, in store order) and its transitions over those columns; phi_{i-1}, the sum head
+  // and Q_{i-1} at them are computed as collect_transitions() computes them.
+  void set_iteration_data(const Eigen::Ref<const Eigen::MatrixXf>& states, const Transitions& transitions);
+  // add_block() with the block's initial weights given (transposed: feature_size x n, one column
+  // per unit; and the bias) instead of drawn; the same scaling follows.
+  void add_block(const Eigen::Ref<const Eigen::MatrixXf>& initial_weights_t, const Eigen::Ref<const Eigen::VectorXf>& initial_bias);
+  // fit_delta()'s minibatch order of epoch e is orders[e-1] (a permutation of the transitions)
+  // instead of the shuffle; empty (the default): the shuffle.
+  void set_minibatch_orders(std::vector<std::vector<int>> orders);
+  // Called at the end of each epoch of fit_delta() with the epoch (1-based), that epoch's
+  // targets and its mean minibatch loss; delta_parameters() are then the epoch's result.
+  void set_epoch_observer(std::function<void(int, const Eigen::VectorXf&, double)> observer);
 
   // --- State ---
   const MicaRLSettings& settings() const { return settings_; }
@@ -130,6 +151,12 @@ class MicaRL {
 
  private:
   int sample(const float* sum_head, Rng& rng) const;  // a ~ softmax(eta * sum head)
+  static constexpr int kStorePad = 16;  // the store's rows: a multiple of this
+  // Q_{i-1} at every stored state and at each transition's (s, a), (s', a'): collection's end.
+  void old_q_at_states();
+  // add_block()'s parts: a fresh trainable part (zero), then the initial weights' scaling.
+  void start_block();
+  void scale_block();
   // phi_{i-1} and the sum head of the states in columns [first, first+count), freshly observed.
   void complete_columns(int first, int count);
   void ensure_capacity(int columns);
@@ -171,6 +198,9 @@ class MicaRL {
   std::vector<const float*> batch_columns_;
   Eigen::VectorXf batch_targets_;
   Eigen::MatrixXf chunk_out_;
+  // Test hooks (set_minibatch_orders, set_epoch_observer).
+  std::vector<std::vector<int>> fixed_orders_;
+  std::function<void(int, const Eigen::VectorXf&, double)> epoch_observer_;
 
   // --precision bf16: the store's columns as bf16, rows padded with zeros to a multiple of 32
   // (converted once per iteration, after the new block's initialisation has read the floats).
