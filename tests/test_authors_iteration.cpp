@@ -13,14 +13,16 @@
 // a fresh Adam every epoch is what both do. Their KL is averaged over the actions (and 1e-12 is
 // added to both probability vectors): ours, summed over the actions, is divided by |A| to compare.
 //
-// Tolerance: every stage within 1e-5 of theirs, relative to the stage's largest magnitude (and
-// at least 1e-5 absolute). Both compute in float32, the sums in another order (their reference
-// BLAS and torch's reductions, our Eigen products and kernels): a few units in the last place
-// (float32: 6e-8 relative) per operation. On top of that our Adam's constants 1 - beta are
-// computed in float from the float betas, torch's in double then rounded: (1 - beta2) is
-// 1.3e-5 smaller relative, so our steps are about 6e-6 larger relative; over 18 steps per
-// iteration this moves the weights by up to a few 1e-6 (scripts/fixture/README.md; the largest
-// deviation per stage is printed with MICARL_FIXTURE_REPORT=1).
+// Tolerance: every stage within 1e-5 x max(1, the stage's largest magnitude) of theirs. Both
+// compute in float32, the sums in another order (torch's products and reductions, our Eigen
+// products and kernels): a few units in the last place (float32: 6e-8 relative) per operation,
+// about 1e-7 after three iterations (their own code in float64 is that close to their float32).
+// On top of that our Adam's constants 1 - beta are computed in float from the float betas,
+// torch's in double then rounded: (1 - beta2) is 1.3e-5 smaller relative, so our steps are about
+// 6.5e-6 larger relative, and over 18 steps per iteration the weights and heads move by up to
+// 2.6e-6. The second case removes that one difference (AdamSettings::one_minus_beta_in_double)
+// and requires 1e-6: what is left is rounding. scripts/fixture/README.md has the numbers; the
+// largest deviation per stage is printed with MICARL_FIXTURE_REPORT=1 (=2: every stage, epoch).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -39,7 +41,10 @@ using namespace micarl;
 namespace {
 
 const char* const kFixture = "tests/data/authors-iteration/";
+// Our code as it runs, and with Adam's 1 - beta rounded as torch rounds it (see above).
 constexpr double kTolerance = 1e-5;
+constexpr double kToleranceTorchAdam = 1e-6;
+double tolerance = kTolerance;
 
 using Record = std::map<std::string, Eigen::MatrixXd>;
 
@@ -105,7 +110,7 @@ void compare(const std::string& stage, int iteration, const Eigen::MatrixXd& our
   const double abs = (ours - theirs).cwiseAbs().maxCoeff();
   const double rel = abs / std::max(scale, 1e-30);
   CHECK(std::isfinite(abs));
-  CHECK(abs <= kTolerance * std::max(scale, 1.0));
+  CHECK(abs <= tolerance * std::max(scale, 1.0));
   if (const char* report = std::getenv("MICARL_FIXTURE_REPORT"); report && std::string(report) == "2")
     std::printf("iteration %d %-40s %9.2e of %9.3g\n", iteration, stage.c_str(), abs, scale);
   if (!deviations.count(stage)) stage_order.push_back(stage);
@@ -119,11 +124,10 @@ void compare(const std::string& stage, int iteration, const Eigen::MatrixXd& our
 
 Eigen::MatrixXd scalar(double x) { return Eigen::MatrixXd::Constant(1, 1, x); }
 
-}  // namespace
-
-TEST_CASE("three iterations match the authors' code stage by stage (tests/data/authors-iteration)") {
+void compare_with_the_authors(bool torch_adam_rounding) {
   deviations.clear();
   stage_order.clear();
+  tolerance = torch_adam_rounding ? kToleranceTorchAdam : kTolerance;
   // MICARL_FIXTURE_DIR: another recording of the same inputs (e.g. their code in float64).
   const char* other = std::getenv("MICARL_FIXTURE_DIR");
   const std::string dir = other && *other ? std::string(other) + "/" : kFixture;
@@ -140,6 +144,7 @@ TEST_CASE("three iterations match the authors' code stage by stage (tests/data/a
   s.envs = 1;              // (not stepped: the transitions are given)
   s.scale_over_s = true;   // their scaling states: the transitions' states s (--scale-states s)
   s.activation = Activation::tanh;
+  s.adam_one_minus_beta_in_double = torch_adam_rounding;
   MicaRL agent("CartPole-v1", s, 1);
   const int obs = agent.network().input_size(), actions = agent.network().action_count();
   REQUIRE(obs == static_cast<int>(set.at("obs")));
@@ -231,6 +236,7 @@ TEST_CASE("three iterations match the authors' code stage by stage (tests/data/a
   }
 
   if (const char* report = std::getenv("MICARL_FIXTURE_REPORT"); report && *report) {
+    std::printf("%s\n", torch_adam_rounding ? "Adam's 1 - beta rounded as torch rounds it:" : "our code as it runs:");
     std::printf("%-40s %9s %9s %9s %9s %9s %9s %6s\n", "stage", "max|diff|", "iter 1", "iter 2", "iter 3", "relative",
                 "max|thrs|", "values");
     for (const auto& stage : stage_order) {
@@ -239,4 +245,15 @@ TEST_CASE("three iterations match the authors' code stage by stage (tests/data/a
                   d.abs_in[3], d.rel, d.scale, d.count);
     }
   }
+}
+
+}  // namespace
+
+TEST_CASE("three iterations match the authors' code stage by stage (tests/data/authors-iteration)") {
+  compare_with_the_authors(false);
+}
+
+TEST_CASE("with Adam's 1 - beta rounded as torch rounds it, every stage agrees to the products' rounding") {
+  // The one difference beyond rounding: with it removed, 10 times closer (kToleranceTorchAdam).
+  compare_with_the_authors(true);
 }

@@ -55,6 +55,7 @@ MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::u
       ended_(settings.envs, 0) {
   AdamSettings adam;
   adam.lr = settings.lr;  // betas (0.9, 0.999), eps 1e-8: PyTorch's defaults
+  adam.one_minus_beta_in_double = settings.adam_one_minus_beta_in_double;
   adam_ = Adam(0, adam);
 }
 

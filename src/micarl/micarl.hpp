@@ -45,6 +45,8 @@ struct MicaRLSettings {
   // false, every stored state of the iteration (s, the last s' of each copy and reset states);
   // true, the transitions' states s only (the authors' code).
   bool scale_over_s = false;
+  // Tests only (no option): Adam's 1 - beta rounded as torch.optim.Adam rounds it (AdamSettings).
+  bool adam_one_minus_beta_in_double = false;
 };
 
 // The iteration's transitions (s, a, r, s', a', terminated). States are column indices into the

@@ -15,6 +15,11 @@ namespace micarl {
 
 struct AdamSettings {
   double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  // The constants 1 - beta: false (every run of this package), 1 - float(beta) in float; true,
+  // torch.optim.Adam's rounding, 1 - beta in double rounded to float (for 0.999: 0.00099998713
+  // against 0.0010000000475). Only tests/test_authors_iteration.cpp sets it, to show that this
+  // is the one difference from the authors' code beyond the products' rounding.
+  bool one_minus_beta_in_double = false;
 };
 
 // The float constants of step t. Every implementation of the update (Adam::update below, the
@@ -63,8 +68,8 @@ class Adam {
     AdamStep c;
     c.b1 = static_cast<float>(settings_.beta1);
     c.b2 = static_cast<float>(settings_.beta2);
-    c.one_minus_b1 = 1 - c.b1;
-    c.one_minus_b2 = 1 - c.b2;
+    c.one_minus_b1 = settings_.one_minus_beta_in_double ? static_cast<float>(1 - settings_.beta1) : 1 - c.b1;
+    c.one_minus_b2 = settings_.one_minus_beta_in_double ? static_cast<float>(1 - settings_.beta2) : 1 - c.b2;
     const double bias_correction1 = 1 - std::pow(settings_.beta1, static_cast<double>(t_));
     const double bias_correction2 = 1 - std::pow(settings_.beta2, static_cast<double>(t_));
     c.step_size = static_cast<float>(settings_.lr / bias_correction1);
