@@ -455,6 +455,8 @@ test-scaleout: deps
 
 # The authors' own code, run at the settings where this reproduction disagrees (make authors-runs).
 include scripts/authors/authors.mk
+# make authors-fixture AUTHORS_CODE=DIR: the fixture of tests/test_authors_iteration.cpp, from the authors' code.
+include scripts/fixture/fixture.mk
 
 clean:
 	rm -rf build build-portable $(BUILD)

@@ -230,7 +230,7 @@ TEST_CASE("C2 is judged on the paper's curves and like for like") {
   }
   const auto checks = evaluate_claims(inputs(root));
   CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (the paper's curves").verdict == "holds");
-  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: the evaluation").verdict == "does not hold");
+  CHECK(find(checks, "Acrobot-v1: MicaRL about as good as DQN (each one's evaluation reward").verdict == "does not hold");
   // eval_end, the like-for-like column of the re-made runs: not in these files, so not run, saying why.
   const ClaimCheck& end = find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: eval_end");
   CHECK(end.verdict == "not run");
