@@ -216,13 +216,13 @@ define planned
 @rm -f $(PLAN_FILE)
 endef
 
-# The ablation of --precision (issue 7): bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
+# The ablation of --precision: bf16 against fp32 on CartPole n = 10 and Acrobot n = 50,
 # five seeds each (the fp32 side is the paper's configuration itself).
 PRECISION_CONFIGS := micarl-CartPole-v1-n10-eta0.1 micarl-Acrobot-v1-n50-eta1
 .PHONY: ablation-precision
 ablation-precision: $(call means_of,$(PRECISION_CONFIGS) $(PRECISION_CONFIGS:%=%-bf16))
 
-# The package's own choices against the authors' (issue 9), five seeds each; each pair's verdict
+# The package's own choices against the authors', five seeds each; each pair's verdict
 # is in results/claims.md. The default side of each pair is a configuration of the paper itself.
 # MountainCar first: its runs are the longest.
 ABLATIONS := micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.1:envs1 \

@@ -1,4 +1,4 @@
-// DQN's schedule, targets, done handling, loss and soft target update (FACTS.md §4).
+// DQN's schedule, targets, done handling, loss and soft target update (paper/settings.md, section 6).
 #include <doctest/doctest.h>
 
 #include <cmath>

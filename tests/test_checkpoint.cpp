@@ -1,4 +1,4 @@
-// A killed run loses at most one row (issue 8): kill -9 at random rows, resume with the same
+// A killed run loses at most one row: kill -9 at random rows, resume with the same
 // command, and the results file has exactly the bytes of an uninterrupted run (seconds aside).
 // A checkpoint of another command or binary, or a damaged one, is refused with exit 2. The
 // baselines' window (its sums and last update) survives a checkpoint taken inside it.

@@ -1,4 +1,4 @@
-// The instruction-set check (issue 11): a binary started on a CPU without an extension it was
+// The instruction-set check: a binary started on a CPU without an extension it was
 // built for stops at once, with exit status 4 and a message naming what is missing.
 #include <doctest/doctest.h>
 

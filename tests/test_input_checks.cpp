@@ -1,4 +1,4 @@
-// Inputs checked before any work (issue 8, cases 3, 4, 6, 7, 8): each bad input exits 2 with one
+// Inputs checked before any work : each bad input exits 2 with one
 // line naming the problem, at once, and leaves the stored file (or the input) byte-identical.
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// MicaRL against its own mathematics (paper Alg. 1, Eq. 1-5; FACTS §2): the heads, the closed-form
+// MicaRL against its own mathematics (paper Alg. 1, Eqs. 1-4; paper/settings.md, sections 1-2): the heads, the closed-form
 // policy update, frozen units, gradients, targets, initialisation, and the sampling semantics.
 #include <doctest/doctest.h>
 

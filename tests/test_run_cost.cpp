@@ -1,4 +1,4 @@
-// `train --estimate-seconds` (issue 11): a run's wall time on one core of the machine of
+// `train --estimate-seconds`: a run's wall time on one core of the machine of
 // REPRODUCE.md, which `make slurm` turns into a time limit, against the times measured there.
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// Nothing stored is ever lost or faked (issue 8): a full disk, a second writer, an output that
+// Nothing stored is ever lost or faked: a full disk, a second writer, an output that
 // is an input, a killed run. Each case runs build/micarl (built by `make test`) and checks that
 // the stored file it would replace is byte-identical afterwards.
 #include <doctest/doctest.h>

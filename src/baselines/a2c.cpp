@@ -197,7 +197,7 @@ void run_a2c(const po::variables_map& vm, const RunSpec& spec) {
 
 Algorithm a2c_algorithm() {
   // The stored 1M-step runs took 2 to 3 s.
-  return {"a2c", "rlberry's A2C with the authors' settings (FACTS.md section 4)", add_a2c_options, run_a2c,
+  return {"a2c", "rlberry's A2C with the authors' settings (paper/settings.md)", add_a2c_options, run_a2c,
           baseline_seconds(5e-6)};
 }
 

@@ -1,4 +1,4 @@
-// A2C as rlberry ran it for the paper's baseline (FACTS.md §4): separate policy and value MLPs
+// A2C as rlberry ran it for the paper's baseline (paper/settings.md, section 7): separate policy and value MLPs
 // with separate optimizers, one update every batch_size steps on those steps, Monte-Carlo returns
 // inside the batch (reset at done, no bootstrap at its end), normalised advantages and an
 // entropy bonus.

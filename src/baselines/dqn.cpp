@@ -178,7 +178,7 @@ void run_dqn(const po::variables_map& vm, const RunSpec& spec) {
 
 Algorithm dqn_algorithm() {
   // The stored 1M-step runs took 89 to 168 s.
-  return {"dqn", "rlberry's DQN with the authors' settings (FACTS.md section 4)", add_dqn_options, run_dqn,
+  return {"dqn", "rlberry's DQN with the authors' settings (paper/settings.md)", add_dqn_options, run_dqn,
           baseline_seconds(1.7e-4)};
 }
 

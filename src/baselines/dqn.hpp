@@ -1,4 +1,4 @@
-// DQN as rlberry ran it for the paper's baseline (FACTS.md §4): an online and a target MLP,
+// DQN as rlberry ran it for the paper's baseline (paper/settings.md, section 6): an online and a target MLP,
 // a replay memory, epsilon-greedy exploration, one-step max targets from the target network,
 // mean squared TD error, and a soft target update after every gradient step.
 #pragma once

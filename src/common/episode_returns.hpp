@@ -1,5 +1,5 @@
 // Undiscounted returns of training episodes: the `reward` column is the mean return of the
-// last 20 completed episodes (FACTS §3), over all environment copies of the run.
+// last 20 completed episodes (paper/settings.md, section 4), over all environment copies of the run.
 #pragma once
 #include <deque>
 #include <limits>

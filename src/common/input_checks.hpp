@@ -1,4 +1,4 @@
-// Checks of a command's inputs made before any work (issue 8): an output path that cannot be
+// Checks of a command's inputs made before any work an output path that cannot be
 // written or would destroy an input, a seed that is not a non-negative integer, a real value that
 // float arithmetic cannot hold, a run bigger than the machine's memory. Each failure throws
 // ConfigError with one line naming the option and the value: the command exits 2.

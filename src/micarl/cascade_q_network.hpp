@@ -1,4 +1,4 @@
-// The paper's cascade network (Sec. 4, "Implementation details"; FACTS §2).
+// The paper's cascade network (Sec. 3, "Implementation details"; paper/settings.md, section 2).
 //
 // Features phi_i(s) = concat(s, h_1(s), ..., h_i(s)): the raw input followed by every hidden
 // block. Block h_k has n units, one dense layer reading all of phi_{k-1}(s), then the activation.

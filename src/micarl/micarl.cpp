@@ -241,7 +241,7 @@ void MicaRL::scale_block() {
   const int n = settings_.block_size;
   auto w = model_.block_weights_t(theta_.data());
   auto b = model_.block_bias(theta_.data());
-  // FACTS §2.2: each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
+  // paper/settings.md, section 2 (the authors' code): each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
   // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1. "This
   // iteration's states": every stored one, or (--scale-states s) the transitions' states s.
   const Eigen::MatrixXf u = settings_.scale_over_s

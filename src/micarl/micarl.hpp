@@ -1,4 +1,4 @@
-// MicaRL, the paper's algorithm (Alg. 1, Sec. 4; every detail the paper leaves out: FACTS §2).
+// MicaRL, the paper's algorithm (Alg. 1, Sec. 3; every detail the paper leaves out, with its source: paper/settings.md).
 //
 // Policy iteration with the Boltzmann policy pi_i(a|s) ∝ exp(eta * sum_{k<i} Q_k(s,a)) (Eq. 1-2),
 // where the sum of all past Q-functions is the sum head of one cascade network that grows by n
@@ -86,7 +86,7 @@ class MicaRL {
   // Alg. 1 "Collect NB_SAMP transitions following pi_i": phi_{i-1} of every visited state is
   // computed for the action choice and kept (state_features()), with Q_{i-1} at every state.
   void collect_transitions();
-  // Alg. 1 "Add n neurons": the new block's initial weights (FACTS §2.2) and a zero delta head.
+  // Alg. 1 "Add n neurons": the new block's initial weights (paper/settings.md, section 2) and a zero delta head.
   void add_block();
   // Alg. 1 inner loop: E epochs; returns the mean minibatch loss of the last epoch.
   double fit_delta();

@@ -1,5 +1,5 @@
-// What a MicaRL run must fit in, checked before it starts (issue 8): float range for its logits
-// and the machine's memory for its largest iteration; and how long it takes (issue 11).
+// What a MicaRL run must fit in, checked before it starts: float range for its logits
+// and the machine's memory for its largest iteration; and how long it takes.
 #pragma once
 #include <string>
 

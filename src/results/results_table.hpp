@@ -25,7 +25,7 @@ struct ResultsTable {
 };
 
 // What a file holds: one run, with one of RunLog's headers (RunSchema: MicaRL's nine columns,
-// which the baselines' files written before issue 9 have too, or the baselines' twelve), or a
+// which the oldest baselines' files have too, or the baselines' twelve), or a
 // mean over runs, with the mean_columns() of one of those.
 // `any`: a plain CSV of numbers under any header of names (the authors' anchors, results/anchors).
 enum class ResultsKind { run, mean, any };
