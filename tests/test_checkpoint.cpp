@@ -155,9 +155,11 @@ TEST_CASE("a checkpoint of another command, another binary or a damaged one is r
   CHECK(read_text(cp) == saved);  // refused, not used and not replaced
 
   // Another binary: the tag is the hash of the binary's bytes.
-  std::string other = saved;
-  const std::size_t tag = other.find('\n') + 1 + 8;  // after the magic line and the tag's length
-  other.replace(tag, 16, "0123456789abcdef");
+  // (After the magic line, the payload's length and checksum, the tag's length; the checksum is
+  // recomputed: the test stands for a valid checkpoint of another binary, not a damaged one.)
+  std::string payload = saved.substr(saved.find('\n') + 1 + 8 + 32);
+  payload.replace(8, 16, "0123456789abcdef");
+  const std::string other = micarl::RunCheckpoint::file_bytes(payload);
   { std::ofstream(cp, std::ios::binary) << other; }
   refused(args + " --seed 4 --epochs 16", "was written by another build of micarl (binary 0123456789abcdef");
   // --restart-stale-checkpoint (make's runs): the run starts over instead, and completes.

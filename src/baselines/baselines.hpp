@@ -120,6 +120,8 @@ void run_baseline(Agent& agent, const BaselineSchedule& schedule, const RunSpec&
     log.resume(*saved);
     agent.load(*saved);
     saved->expect_end();
+    if (agent.total_steps() != log.rows() * schedule.row_steps) saved->fail("a step count that is not at a row's end");
+    log.check_resumed_state(*saved, log.rows(), agent.total_steps());
   }
   double eval_sum = 0;  // both are zero at a row boundary, where checkpoints are taken
   int evaluations = 0;

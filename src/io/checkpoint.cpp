@@ -3,17 +3,22 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "common/input_checks.hpp"
 #include "io/output_file.hpp"
+#include "io/sha256.hpp"
 
 namespace micarl {
 
 namespace {
 
-const char kMagic[] = "micarl checkpoint 1\n";
+const char kMagic[] = "micarl checkpoint 2\n";
+constexpr std::size_t kHeaderSize = sizeof kMagic - 1 + 8 + 32;  // magic, payload length, SHA-256
 const char kEnd[] = "end of checkpoint\n";
 
 std::string value_text(const boost::any& v) {
@@ -73,8 +78,12 @@ void CheckpointWriter::put_environment(const Environment& env) {
 void CheckpointReader::get_environment(Environment& env) {
   const auto state = get_vector<double>();
   if (static_cast<int>(state.size()) != env.state_size()) fail("an environment state of the wrong size");
+  for (double x : state)
+    if (!std::isfinite(x)) fail("an environment state that is not finite");
+  const auto elapsed = get_value<std::int64_t>();
+  if (elapsed < 0 || elapsed > std::numeric_limits<int>::max()) fail("an environment step count out of range");
   env.set_state(state.data());
-  env.set_elapsed_steps(static_cast<int>(get_value<std::int64_t>()));
+  env.set_elapsed_steps(static_cast<int>(elapsed));
 }
 
 const char* CheckpointReader::take(std::size_t n) {
@@ -85,7 +94,8 @@ const char* CheckpointReader::take(std::size_t n) {
 }
 
 void CheckpointReader::fail(const std::string& what) const {
-  throw CheckpointError("checkpoint " + path_ + " is damaged (" + what + "): remove it to start the run over");
+  throw CheckpointError("checkpoint " + path_ + " is damaged (" + what + "): remove it to start the run over (rm '" +
+                        path_ + "')");
 }
 
 void CheckpointReader::expect_end() {
@@ -109,18 +119,54 @@ RunCheckpoint::RunCheckpoint(const std::string& result, std::string settings, bo
   if (enabled()) remove_stale_temporaries(path_);
 }
 
+std::uint64_t RunCheckpoint::byte_limit() {
+  const double memory = machine_memory_bytes();
+  return memory > 0 ? static_cast<std::uint64_t>(memory) : std::uint64_t(64) << 30;
+}
+
+std::string RunCheckpoint::file_bytes(const std::string& payload) {
+  std::string bytes(kMagic, sizeof kMagic - 1);
+  const std::uint64_t size = payload.size();
+  bytes.append(reinterpret_cast<const char*>(&size), sizeof size);
+  const auto digest = sha256(payload);
+  bytes.append(reinterpret_cast<const char*>(digest.data()), digest.size());
+  return bytes + payload;
+}
+
 std::optional<CheckpointReader> RunCheckpoint::load() const {
   if (!enabled()) return std::nullopt;
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) {
-    if (errno == ENOENT) return std::nullopt;
-    throw CheckpointError("cannot read checkpoint " + path_ + ": " + std::strerror(errno));
+  const auto damaged = [&](const std::string& what) {
+    return CheckpointError("checkpoint " + path_ + " is damaged (" + what + "): remove it to start the run over (rm '" +
+                           path_ + "')");
+  };
+  std::string bytes;
+  try {
+    bytes = read_input_file(path_, byte_limit());  // a FIFO or device refused before it is opened for reading
+  } catch (const InputFileError& e) {
+    if (e.error == ENOENT) return std::nullopt;
+    throw damaged(e.what());
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  const bool magic = text.str().compare(0, sizeof kMagic - 1, kMagic) == 0;
-  CheckpointReader r(path_, text.str(), sizeof kMagic - 1);
-  if (!magic) r.fail("not a micarl checkpoint");
+  // The whole payload's checksum, before any of it is read.
+  static const std::string kOlderMagic = "micarl checkpoint 1\n";  // before the checksum: another build
+  if (bytes.compare(0, kOlderMagic.size(), kOlderMagic) == 0) {
+    if (restart_stale_) {
+      std::fprintf(stderr, "micarl: checkpoint %s was written by another build of micarl: starting the run over\n",
+                   path_.c_str());
+      return std::nullopt;
+    }
+    throw CheckpointError("checkpoint " + path_ + " was written by another build of micarl (an older checkpoint format): "
+                          "it is not used; remove it to start the run over");
+  }
+  if (bytes.compare(0, sizeof kMagic - 1, kMagic) != 0) throw damaged("not a micarl checkpoint");
+  if (bytes.size() < kHeaderSize) throw damaged("cut short");
+  std::uint64_t size;
+  std::memcpy(&size, bytes.data() + sizeof kMagic - 1, sizeof size);
+  if (size != bytes.size() - kHeaderSize)
+    throw damaged(bytes.size() - kHeaderSize < size ? "cut short" : "its length is not the one it states");
+  const auto digest = sha256(bytes.data() + kHeaderSize, bytes.size() - kHeaderSize);
+  if (std::memcmp(digest.data(), bytes.data() + sizeof kMagic - 1 + 8, digest.size()) != 0)
+    throw damaged("its SHA-256 checksum does not match its contents");
+  CheckpointReader r(path_, std::move(bytes), kHeaderSize);
   const std::string binary = r.get_string(), settings = r.get_string();
   if (binary != binary_id() && restart_stale_) {
     std::fprintf(stderr, "micarl: checkpoint %s was written by another build of micarl: starting the run over\n",
@@ -139,13 +185,10 @@ std::optional<CheckpointReader> RunCheckpoint::load() const {
 void RunCheckpoint::save(const CheckpointWriter& state) const {
   if (!enabled()) return;
   OutputFile file(path_, /*lock=*/false);  // the run holds its result's lock
-  file.write(kMagic, sizeof kMagic - 1);
-  CheckpointWriter tags;
-  tags.put_string(binary_id());
-  tags.put_string(settings_);
-  file.write(tags.bytes());
-  file.write(state.bytes());
-  file.write(kEnd, sizeof kEnd - 1);
+  CheckpointWriter payload;
+  payload.put_string(binary_id());
+  payload.put_string(settings_);
+  file.write(file_bytes(payload.bytes() + state.bytes() + std::string(kEnd, sizeof kEnd - 1)));
   file.commit();
 }
 

@@ -9,8 +9,15 @@
 // the run's full effective settings: one from another binary or another command is refused
 // (exit 2) with the first difference, never used. It is removed when the run completes.
 //
-// The format is the raw bytes of the values in the order the algorithm saves them, behind a
-// magic line and the two tags, and ends with a marker: a checkpoint cut short is refused too.
+// The format: a magic line, the payload's length (8 bytes) and its SHA-256 (32 bytes), then the
+// payload: the two tags, the raw bytes of the values in the order the algorithm saves them, and
+// an end marker. Before anything of it is read, the file must be a regular file no larger than the
+// machine's memory, its length must be the stated one and the checksum must match: a checkpoint
+// with any byte damaged, cut short or edited is refused (exit 2, "checkpoint FILE is damaged
+// (...): remove it to start the run over"), never resumed. Then every length is checked against the
+// bytes that remain before anything is allocated, every shape against the run's settings, and the
+// saved rows are parsed back (src/io/run_log.cpp: finite numbers, iterations in order, steps
+// consistent with the algorithm's state, seconds finite and sane) before they are copied.
 #pragma once
 #include <Eigen/Core>
 #include <cstring>
@@ -84,19 +91,28 @@ class CheckpointReader {
   }
   std::string get_string() {
     const auto n = get_value<std::uint64_t>();
-    return std::string(take(n), n);
+    const char* data = take(n);  // bounded by the bytes that remain, before any allocation
+    return std::string(data, n);
   }
+  // Every length is checked against the bytes that remain before the vector is allocated.
   template <class T>
   std::vector<T> get_vector() {
+    static_assert(std::is_trivially_copyable_v<T>);
     const auto n = get_value<std::uint64_t>();
+    if (n > remaining() / sizeof(T)) fail("a vector longer than the rest of the file");
+    const char* data = take(n * sizeof(T));
     std::vector<T> v(n);
-    if (n) std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
+    if (n) std::memcpy(v.data(), data, n * sizeof(T));
     return v;
   }
   template <class M>
   void get_matrix(M& m) {
     const auto rows = get_value<std::int64_t>(), cols = get_value<std::int64_t>();
     if (rows < 0 || cols < 0 || (M::ColsAtCompileTime == 1 && cols != 1)) fail("a matrix of impossible shape");
+    const std::uint64_t scalars = remaining() / sizeof(typename M::Scalar);
+    if ((rows && static_cast<std::uint64_t>(cols) > scalars / static_cast<std::uint64_t>(rows)) ||
+        static_cast<std::uint64_t>(rows) > scalars)
+      fail("a matrix larger than the rest of the file");
     const std::size_t size = static_cast<std::size_t>(rows * cols) * sizeof(typename M::Scalar);
     const char* data = take(size);
     m.resize(rows, cols);
@@ -114,6 +130,8 @@ class CheckpointReader {
   // The end marker: everything was read and nothing is missing.
   void expect_end();
   [[noreturn]] void fail(const std::string& what) const;
+  std::size_t remaining() const { return bytes_.size() - offset_; }
+  const std::string& path() const { return path_; }
 
  private:
   const char* take(std::size_t n);
@@ -149,6 +167,11 @@ class RunCheckpoint {
 
   // A hash of the running binary's bytes (/proc/self/exe), as 16 hex digits.
   static const std::string& binary_id();
+
+  // The file's bytes for a payload (tags, state, end marker): magic, length, SHA-256, payload.
+  static std::string file_bytes(const std::string& payload);
+  // The largest checkpoint read: the machine's memory (no run that fits it saves more).
+  static std::uint64_t byte_limit();
 
  private:
   std::string path_, settings_;

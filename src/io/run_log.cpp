@@ -1,9 +1,12 @@
 #include "io/run_log.hpp"
 
 #include "io/provenance.hpp"
+#include "common/input_checks.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 namespace micarl {
 
@@ -57,10 +60,92 @@ void RunLog::save(CheckpointWriter& out) const {
   out.put_value(elapsed_seconds());
 }
 
+namespace {
+
+// The largest wall time a checkpoint may state: ten years. (A run that long cannot be finished by
+// any limit of the trainer; 1e300 or NaN would write a 60-character or `nan` seconds column.)
+constexpr double kLargestSavedSeconds = 10 * 365.25 * 86400;
+
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// A decimal integer exactly as std::to_string writes it (no sign, no leading zero, no space).
+bool canonical_integer(const std::string& text, long& value) {
+  if (text.empty() || text.size() > 18 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (text.size() > 1 && text[0] == '0') return false;
+  value = std::stol(text);
+  return true;
+}
+
+// A number exactly as csv_number writes it: finite, or "nan".
+bool canonical_number(const std::string& text, double& value) {
+  if (text == "nan") return value = kNotApplicable, true;
+  if (text.empty() || text.find_first_not_of("0123456789+-.e") != std::string::npos) return false;
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(value) && csv_number(value) == text;
+}
+
+}  // namespace
+
+void RunLog::check_saved_rows(const CheckpointReader& in) const {
+  if (rows_ < 0 || rows_ > total_rows_) in.fail("a row count out of range (" + std::to_string(rows_) + ")");
+  if (!std::isfinite(seconds_before_) || seconds_before_ < 0 || seconds_before_ > kLargestSavedSeconds)
+    in.fail("an elapsed time that is not a finite number of seconds from 0 to 10 years");
+  const auto columns = fields_of(header(schema_)), names = columns;
+  const std::size_t seconds_column = 8;  // iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds
+  long row = 0, previous_steps = 0;
+  double previous_seconds = 0;
+  std::size_t start = 0;
+  while (start < written_.size()) {
+    const std::size_t end = written_.find('\n', start);
+    if (end == std::string::npos) in.fail("a saved row without its newline");
+    const std::string line = written_.substr(start, end - start);
+    start = end + 1;
+    ++row;
+    const std::string where = "saved row " + std::to_string(row);
+    const auto fields = fields_of(line);
+    if (fields.size() != columns.size()) in.fail(where + " has " + std::to_string(fields.size()) + " fields, not " +
+                                                 std::to_string(columns.size()));
+    long iteration = 0, steps = 0, hidden = 0;
+    if (!canonical_integer(fields[0], iteration) || iteration != row) in.fail(where + ": iteration is not " + std::to_string(row));
+    if (!canonical_integer(fields[1], steps) || steps <= previous_steps) in.fail(where + ": steps do not increase");
+    if (!canonical_integer(fields[7], hidden)) in.fail(where + ": hidden is not a count");
+    for (std::size_t k = 2; k < fields.size(); ++k) {
+      if (k == 7) continue;
+      double x = 0;
+      if (k == seconds_column) {
+        char* stop = nullptr;
+        x = std::strtod(fields[k].c_str(), &stop);
+        char canonical[64];
+        std::snprintf(canonical, sizeof canonical, "%.3f", x);
+        if (stop != fields[k].c_str() + fields[k].size() || !std::isfinite(x) || x < previous_seconds ||
+            x > seconds_before_ + 0.001 || fields[k] != canonical)
+          in.fail(where + ": seconds '" + printable(fields[k]) + "' are not a time from the previous row's to the saved elapsed time");
+        previous_seconds = x;
+      } else if (!canonical_number(fields[k], x) || (names[k] == "loss" && std::isnan(x))) {
+        in.fail(where + ": " + names[k] + " '" + printable(fields[k]) + "' is not a finite number as the trainer writes it");
+      }
+    }
+    previous_steps = steps;
+  }
+  if (row != rows_) in.fail(std::to_string(row) + " saved rows, the checkpoint states " + std::to_string(rows_));
+  last_steps_ = previous_steps;
+}
+
 void RunLog::resume(CheckpointReader& in) {
   written_ = in.get_string();
   rows_ = static_cast<long>(in.get_value<std::int64_t>());
   seconds_before_ = in.get_value<double>();
+  check_saved_rows(in);  // before anything is written: a damaged row never reaches the result
   resumed_ = true;
   start_ = std::chrono::steady_clock::now();
   if (file_) {
@@ -69,6 +154,12 @@ void RunLog::resume(CheckpointReader& in) {
   }
   if (!quiet_)
     std::fprintf(stderr, "[%s] resumed from its checkpoint after row %ld of %ld\n", label_.c_str(), rows_, total_rows_);
+}
+
+void RunLog::check_resumed_state(const CheckpointReader& in, long rows, long steps) const {
+  if (rows != rows_ || steps != last_steps_)
+    in.fail("the algorithm's state (row " + std::to_string(rows) + ", step " + std::to_string(steps) +
+            ") is not that of the saved rows (row " + std::to_string(rows_) + ", step " + std::to_string(last_steps_) + ")");
 }
 
 double RunLog::eta_seconds(double elapsed, long rows_done, long total_rows, const std::function<double(long)>& row_cost) {

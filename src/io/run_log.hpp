@@ -74,7 +74,13 @@ class RunLog {
   // Checkpoints: the rows so far and the seconds they took; resume() writes them back into a
   // new run's temporary, so that the run goes on from row rows() + 1.
   void save(CheckpointWriter& out) const;
+  // The saved rows are parsed back before they are copied (CheckpointError "damaged" otherwise):
+  // as many as stated, each with the schema's fields, iterations 1, 2, ..., steps increasing,
+  // every number finite (or nan where the trainer writes nan) and written as the trainer writes
+  // it, the seconds non-decreasing and at most the saved elapsed time, itself finite and sane.
   void resume(CheckpointReader& in);
+  // After the algorithm's state is loaded: its rows done and steps are those of the saved rows.
+  void check_resumed_state(const CheckpointReader& in, long rows, long steps) const;
   long rows() const { return rows_; }
 
   double elapsed_seconds() const;
@@ -95,6 +101,8 @@ class RunLog {
   bool resumed_ = false;
   std::string written_;        // the rows written so far, as in the file
   long rows_ = 0;
+  mutable long last_steps_ = 0;  // the steps of the last saved row (resume)
+  void check_saved_rows(const CheckpointReader& in) const;
 };
 
 }  // namespace micarl

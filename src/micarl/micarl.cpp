@@ -409,6 +409,7 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
     agent.load(*saved);
     saved->get_rng(eval_rng);
     saved->expect_end();
+    log.check_resumed_state(*saved, agent.iteration(), agent.steps());
   }
   for (int i = agent.iteration() + 1; i <= s.iterations; ++i) {
     const IterationResult r = agent.iterate();

@@ -714,10 +714,11 @@ int claims_command(int argc, char** argv) {
   const auto given = [&vm](const char* name) { return vm.count(name) ? vm[name].as<std::string>() : std::string(); };
   const std::string latex = given("latex"), report_path = given("report"), check_path = given("check-report");
   if (!report_path.empty() && !check_path.empty()) throw std::invalid_argument("--report and --check-report exclude each other");
-  if (check_path.empty()) {
-    if (!out.empty()) check_output_path("--out", out, {});
-    if (!latex.empty()) check_output_path("--latex", latex, {});
-    if (!report_path.empty()) check_output_path("--report", report_path, {});
+  if (check_path.empty()) {  // each output against the others, the stored runs and anchors read, the binary
+    std::vector<OutputPath> outputs;
+    for (const auto& [option, path] : {std::pair<const char*, std::string>{"--out", out}, {"--latex", latex}, {"--report", report_path}})
+      if (!path.empty()) outputs.push_back({option, path});
+    check_outputs(outputs, {}, {in.results_dir + "/runs", anchors_dir_of(in)});
   }
   // The report's markers are checked before the (slower) verdicts.
   const std::string report_option = check_path.empty() ? "--report" : "--check-report";

@@ -177,13 +177,16 @@ int summarize_command(int argc, char** argv) {
   }
   if (!final_table.empty()) {
     if (!out.empty() || !runs.empty()) throw std::invalid_argument("--final reads every stored run itself: give no --out or runs");
-    check_output_path("--final", final_table, {});
-    if (!seeds_out.empty()) check_output_path("--seeds-out", seeds_out, {});
-    if (!latex_out.empty()) check_output_path("--latex", latex_out, {});
+    // Every stored run under RESULTS/runs is read: no output may be one of them, or another output.
+    std::vector<OutputPath> outputs = {{"--final", final_table}};
+    if (!seeds_out.empty()) outputs.push_back({"--seeds-out", seeds_out});
+    if (!latex_out.empty()) outputs.push_back({"--latex", latex_out});
+    check_outputs(outputs, {}, {results + "/runs"});
     write_final_tables(results, final_table, seeds_out, latex_out);
     return 0;
   }
   if (out.empty()) throw std::invalid_argument("the option '--out' is required (or --final)");
+  check_distinct_inputs("summarize", runs);  // `a.csv ./a.csv` would count one run twice
   check_output_path("--out", out, runs);  // before reading: `--out a.csv a.csv b.csv` would destroy run a
   std::vector<ResultsTable> tables;
   for (const auto& path : runs) tables.push_back(read_results(path));
