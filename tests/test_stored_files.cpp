@@ -128,7 +128,7 @@ namespace {
 // A run that goes on until it is killed (the network grows by one unit per iteration).
 const std::string kEndless =
     "build/micarl train --algo micarl --env CartPole-v1 --n 1 --samples 64 --batch 32 --epochs 1 --envs 2 "
-    "--iterations 100000 --eval-episodes 0 --quiet";
+    "--iterations 10000 --eval-episodes 0 --quiet";
 
 // Polls `ready` every 20 ms for up to `seconds`.
 template <class Ready>

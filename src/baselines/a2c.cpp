@@ -175,7 +175,8 @@ void add_a2c_options(po::options_description& o) {
   add_optimizer_options(o);
 }
 
-void run_a2c(const po::variables_map& vm, const RunSpec& spec) {
+// The settings of a run, every check made (the run and --estimate-seconds refuse the same).
+A2cSettings a2c_settings(const po::variables_map& vm, const RunSpec& spec) {
   A2cSettings s;
   const BaselineSchedule schedule = read_schedule(vm);
   s.policy_hidden = parse_layer_sizes(vm["policy-hidden"].as<std::string>(), "policy-hidden");
@@ -189,8 +190,23 @@ void run_a2c(const po::variables_map& vm, const RunSpec& spec) {
   if (!(s.gamma >= 0 && s.gamma <= 1)) throw ConfigError("--gamma must be in [0, 1] (got " + std::to_string(s.gamma) + ")");
   if (!(s.entropy_coef >= 0)) throw ConfigError("--entropy-coef must be >= 0");
   require_positive<double>(vm, "value-coef");
+  const auto env = make_environment(spec.env_id);
+  const int obs = env->observation_size(), actions = env->action_count();
+  double policy_units = obs + actions, value_units = obs + 1;
+  for (int h : s.policy_hidden) policy_units += h;
+  for (int h : s.value_hidden) value_units += h;
+  check_baseline_memory("a2c",
+                        mlp_parameter_count(obs, s.policy_hidden, actions) + mlp_parameter_count(obs, s.value_hidden, 1),
+                        (policy_units + value_units) * s.batch_size, static_cast<double>(s.batch_size) * (obs + 3),
+                        std::max(spec.eval_episodes, spec.eval_end_episodes), policy_units);
+  (void)schedule;
+  return s;
+}
+
+void run_a2c(const po::variables_map& vm, const RunSpec& spec) {
+  const A2cSettings s = a2c_settings(vm, spec);
   A2c agent(spec.env_id, s, spec.seed);
-  run_baseline(agent, schedule, spec);
+  run_baseline(agent, read_schedule(vm), spec);
 }
 
 }  // namespace
@@ -198,7 +214,10 @@ void run_a2c(const po::variables_map& vm, const RunSpec& spec) {
 Algorithm a2c_algorithm() {
   // The stored 1M-step runs took 2 to 3 s.
   return {"a2c", "rlberry's A2C with the authors' settings (FACTS.md section 4)", add_a2c_options, run_a2c,
-          baseline_seconds(5e-6)};
+          [](const po::variables_map& vm, const RunSpec& spec) {
+            a2c_settings(vm, spec);  // what the run would refuse, the estimate refuses
+            return baseline_seconds(5e-6)(vm, spec);
+          }};
 }
 
 }  // namespace micarl

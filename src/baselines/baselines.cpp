@@ -1,6 +1,9 @@
 #include "baselines/baselines.hpp"
 
+#include <cstdio>
 #include <sstream>
+
+#include "common/input_checks.hpp"
 
 namespace micarl {
 
@@ -70,7 +73,37 @@ BaselineSchedule read_schedule(const po::variables_map& vm) {
   if (s.steps % s.row_steps != 0)
     throw ConfigError("--steps (" + std::to_string(s.steps) + ") must be a multiple of --row-steps (" +
                       std::to_string(s.row_steps) + ")");
+  if (s.steps > kMostBaselineSteps)
+    throw ConfigError("--steps " + std::to_string(s.steps) + ": at most " + std::to_string(kMostBaselineSteps) +
+                      " (DQN would take about 20 days at its 1.7e-4 s a step; the paper's runs make 1000000)");
+  if (s.steps / s.row_steps > kMostBaselineRows)
+    throw ConfigError("--steps / --row-steps = " + std::to_string(s.steps / s.row_steps) + " rows: at most " +
+                      std::to_string(kMostBaselineRows) +
+                      " (each row rewrites and syncs a checkpoint holding every row so far; the paper's runs have 100)");
   return s;
+}
+
+double mlp_parameter_count(int inputs, const std::vector<int>& hidden, int outputs) {
+  double count = 0, previous = inputs;
+  for (int h : hidden) count += previous * h + h, previous = h;
+  return count + previous * outputs + outputs;
+}
+
+void check_baseline_memory(const std::string& algo, double parameters, double batch_units, double buffer_floats,
+                           int evaluation_episodes, double units) {
+  // Per network parameter: itself, its gradient, the optimizer's moments (at most two) and, for
+  // DQN, the target network's copy: six floats. Per unit and batch column: activations and their
+  // gradients (three floats). The evaluation episodes: their activations and an environment copy.
+  const double bytes = 4 * (6 * parameters + 3 * batch_units + buffer_floats) + evaluation_episodes * (1024 + 8 * units);
+  const double available = machine_memory_bytes();
+  if (available > 0 && bytes > available) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "this %s run needs about %.3g GB of memory (its networks, optimizer, batches, replay memory and "
+                  "evaluation episodes), more than the %.3g GB this machine has (MemTotal in /proc/meminfo)",
+                  algo.c_str(), bytes / 1e9, available / 1e9);
+    throw ConfigError(message);
+  }
 }
 
 OptimizerSettings read_optimizer(const po::variables_map& vm) {

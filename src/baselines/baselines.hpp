@@ -92,8 +92,22 @@ struct BaselineSchedule {
 // --steps, --row-steps, --eval-interval and the optimizer's options, with the authors' defaults.
 void add_schedule_options(po::options_description& o);
 void add_optimizer_options(po::options_description& o);
+// The schedule, refused (ConfigError) beyond what a run could finish: at most kMostBaselineSteps
+// steps and kMostBaselineRows rows.
 BaselineSchedule read_schedule(const po::variables_map& vm);
 OptimizerSettings read_optimizer(const po::variables_map& vm);
+
+constexpr long kMostBaselineSteps = 10'000'000'000;  // DQN: about 20 days; the paper's runs: 1e6
+constexpr long kMostBaselineRows = 10'000;           // the paper's runs: 100
+constexpr double kMostGradientSteps = 1e10;          // DQN's total: the paper's runs make 1e6 (~150 s)
+
+// Parameters of an MLP inputs -> hidden... -> outputs (weights and biases).
+double mlp_parameter_count(int inputs, const std::vector<int>& hidden, int outputs);
+// ConfigError when a baseline's memory (networks with their gradients and optimizer moments,
+// batch workspaces, replay memory, evaluation episodes side by side) exceeds MemTotal.
+// `batch_units`: units times batch columns; `units`: all layer sizes summed (per evaluation episode).
+void check_baseline_memory(const std::string& algo, double parameters, double batch_units, double buffer_floats,
+                           int evaluation_episodes, double units);
 
 // A baseline's Algorithm::estimated_seconds: `seconds_per_step` (measured, one core of the machine
 // of REPRODUCE.md) times --steps.

@@ -1,6 +1,9 @@
 #include "baselines/dqn.hpp"
 
 #include <algorithm>
+#include <cstdio>
+
+#include <algorithm>
 #include <cmath>
 
 namespace micarl {
@@ -145,7 +148,8 @@ void check_unit(double v, const char* name) {
   if (!(v >= 0 && v <= 1)) throw ConfigError(std::string("--") + name + " must be in [0, 1] (got " + std::to_string(v) + ")");
 }
 
-void run_dqn(const po::variables_map& vm, const RunSpec& spec) {
+// The settings of a run, every check made (the run and --estimate-seconds refuse the same).
+DqnSettings dqn_settings(const po::variables_map& vm, const RunSpec& spec) {
   DqnSettings s;
   const BaselineSchedule schedule = read_schedule(vm);
   s.hidden = parse_layer_sizes(vm["hidden"].as<std::string>(), "hidden");
@@ -170,8 +174,29 @@ void run_dqn(const po::variables_map& vm, const RunSpec& spec) {
   check_unit(s.tau, "tau");
   if (s.learning_starts < 0) throw ConfigError("--learning-starts must be >= 0 (got " + std::to_string(s.learning_starts) + ")");
   if (s.gradient_steps < 0) throw ConfigError("--gradient-steps must be >= 0 (got " + std::to_string(s.gradient_steps) + ")");
+  const double gradient_steps = static_cast<double>(schedule.steps / s.train_interval) * s.gradient_steps;
+  if (gradient_steps > kMostGradientSteps) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "--gradient-steps %d with --steps %ld and --train-interval %ld: %.3g gradient steps in all, at most %.0e "
+                  "(the paper's runs make 1e6 in about 150 s)",
+                  s.gradient_steps, schedule.steps, s.train_interval, gradient_steps, kMostGradientSteps);
+    throw ConfigError(message);
+  }
+  const auto env = make_environment(spec.env_id);
+  const int obs = env->observation_size(), actions = env->action_count();
+  double units = obs + actions;
+  for (int h : s.hidden) units += h;
+  check_baseline_memory("dqn", 2 * mlp_parameter_count(obs, s.hidden, actions),  // online and target
+                        units * (2.0 * s.batch_size), static_cast<double>(s.buffer_size) * (2 * obs + 3),
+                        std::max(spec.eval_episodes, spec.eval_end_episodes), units);
+  return s;
+}
+
+void run_dqn(const po::variables_map& vm, const RunSpec& spec) {
+  const DqnSettings s = dqn_settings(vm, spec);
   Dqn agent(spec.env_id, s, spec.seed);
-  run_baseline(agent, schedule, spec);
+  run_baseline(agent, read_schedule(vm), spec);
 }
 
 }  // namespace
@@ -179,7 +204,10 @@ void run_dqn(const po::variables_map& vm, const RunSpec& spec) {
 Algorithm dqn_algorithm() {
   // The stored 1M-step runs took 89 to 168 s.
   return {"dqn", "rlberry's DQN with the authors' settings (FACTS.md section 4)", add_dqn_options, run_dqn,
-          baseline_seconds(1.7e-4)};
+          [](const po::variables_map& vm, const RunSpec& spec) {
+            dqn_settings(vm, spec);  // what the run would refuse, the estimate refuses
+            return baseline_seconds(1.7e-4)(vm, spec);
+          }};
 }
 
 }  // namespace micarl

@@ -81,18 +81,22 @@ const Algorithm& find_algorithm(const std::string& name) {
   throw ConfigError("unknown algorithm '" + name + "' (known:" + known + ")");
 }
 
-// The text of an INI file; ConfigError naming the file when it is a directory, unreadable, or
-// not text (a NUL or control byte: binary garbage would otherwise parse as nothing and end in
-// "missing --algo").
+// The text of an INI file; ConfigError naming the file when it is not a regular file (a FIFO or
+// device is refused before it is opened for reading: it would block or never end), larger than
+// 1 MiB, unreadable, or not text (a NUL or control byte: binary garbage would otherwise parse as
+// nothing and end in "missing --algo"), and when it has a byte-order mark or a [section] (the
+// trainer's configs have neither: every key is an option of the command line).
 std::string config_text(const std::string& path) {
   struct stat info;
-  if (::stat(path.c_str(), &info) != 0) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
-  if (S_ISDIR(info.st_mode)) throw ConfigError("config file " + path + " is a directory");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in || in.bad()) throw ConfigError("cannot read config file " + path + ": " + std::strerror(errno));
-  const std::string s = text.str();
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw ConfigError("config file " + path + " is a directory");
+  std::string s;
+  try {
+    s = read_input_file(path, kConfigFileLimit);
+  } catch (const InputFileError& e) {
+    throw ConfigError(std::string("config file ") + e.what());
+  }
+  if (s.compare(0, 3, "\xEF\xBB\xBF") == 0)
+    throw ConfigError("config file " + path + " starts with a byte-order mark (save it as plain UTF-8 or ASCII)");
   long line = 1;
   for (unsigned char c : s) {
     if (c == '\n') ++line;
@@ -100,15 +104,31 @@ std::string config_text(const std::string& path) {
       throw ConfigError("config file " + path + " is not a text INI file (byte " + printable(std::string(1, c)) +
                         " on line " + std::to_string(line) + ")");
   }
+  std::istringstream lines(s);
+  line = 0;
+  for (std::string text; std::getline(lines, text);) {
+    ++line;
+    const auto first = text.find_first_not_of(" \t\r");
+    if (first != std::string::npos && text[first] == '[')
+      throw ConfigError("config file " + path + ":" + std::to_string(line) + ": a [section] line (" + printable(text) +
+                        "): the trainer's configs have none, every key is an option name");
+  }
   return s;
 }
+
+// No guessing of abbreviated option names (`--iter 2` is not `--iterations 2`).
+constexpr int kExactStyle = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
 
 // Options of the INI file `path` into vm (values already in vm stay).
 void store_config(const std::string& path, const po::options_description& options, po::variables_map& vm,
                   bool allow_unregistered) {
   std::istringstream in(config_text(path));
   try {
-    po::store(po::parse_config_file(in, options, allow_unregistered), vm);
+    const auto parsed = po::parse_config_file(in, options, allow_unregistered);
+    for (const auto& option : parsed.options)  // it would be ignored: one config file per run
+      if (option.string_key == "config")
+        throw ConfigError(path + ": a 'config' key inside a config file (configs do not include each other)");
+    po::store(parsed, vm);
   } catch (const po::error& e) {
     throw ConfigError(path + ": " + printable(e.what()));
   }
@@ -121,7 +141,7 @@ std::string algorithm_name(int argc, char** argv) {
   std::string algo, config;
   first.add_options()("algo", po::value(&algo))("config", po::value(&config));
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(first).allow_unregistered().run(), vm);
+  po::store(po::command_line_parser(argc, argv).options(first).style(kExactStyle).allow_unregistered().run(), vm);
   po::notify(vm);
   if (algo.empty() && !config.empty()) {
     store_config(config, first, vm, /*allow_unregistered=*/true);
@@ -164,14 +184,29 @@ int train(int argc, char** argv) {
   accepted.add(common).add(own);
 
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(accepted).run(), vm);
+  // No positional arguments (`train ... x.csv` without --out would store nothing; `--eta 0.1 0.5`
+  // would use 0.1): an empty positional description refuses them.
+  try {
+    po::store(po::command_line_parser(argc, argv).options(accepted).positional({}).style(kExactStyle).run(), vm);
+  } catch (const po::too_many_positional_options_error&) {
+    std::string words;
+    for (int i = 1; i < argc; ++i)
+      if (argv[i][0] != '-' && (i == 1 || argv[i - 1][0] != '-' || std::string(argv[i - 1]).find('=') != std::string::npos))
+        words += std::string(words.empty() ? "" : ", ") + "'" + printable(argv[i]) + "'";
+    throw ConfigError("a value without an option is refused (" + (words.empty() ? std::string("a second value of one option") : words) +
+                      "): every value follows its option, as --out FILE");
+  }
   if (vm.count("config"))  // values already set on the command line stay
     store_config(vm["config"].as<std::string>(), accepted, vm, /*allow_unregistered=*/false);
   po::notify(vm);
   if (spec.stop_with_parent) stop_with_parent();
   spec.seed = parse_seed(seed);
   check_real_options(vm);
-  if (!spec.out.empty() && !estimate && !print_settings) check_output_path("--out", spec.out, {config});
+  if (!spec.out.empty() && !estimate && !print_settings)  // the result and every file derived from it
+    check_outputs({{"--out", spec.out},
+                   {"--out's provenance", provenance_path(spec.out)},
+                   {"--out's checkpoint", spec.out + ".checkpoint"}},
+                  {config});
   spec.settings = run_settings(vm, spec);
   make_environment(spec.env_id);  // unknown environment: ConfigError-like failure before any work
   // Each evaluation episode holds an environment copy while the episodes run side by side.
@@ -207,15 +242,24 @@ int usage() {
   return kBadInput;
 }
 
-}  // namespace
-}  // namespace micarl
 
-int main(int argc, char** argv) {
-  using namespace micarl;
-  if (argc < 2) return usage();
-  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
-  // instead of killing the process with SIGXFSZ.
-  std::signal(SIGXFSZ, SIG_IGN);
+// Standard output is flushed and checked before the exit status is given: a full disk, a closed
+// pipe (SIGPIPE is ignored: write fails with EPIPE) or /dev/full gives exit 2 with a message,
+// never a silent 0 with a cut result (claims, summarize, build-info, --estimate-seconds and
+// --print-settings are read by make and scripts).
+int checked_exit(int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || std::cout.fail();
+  if (failed) {
+    const int error = errno;
+    std::fprintf(stderr, "micarl: cannot write to standard output: %s\n", error ? std::strerror(error) : "write error");
+    return kBadInput;
+  }
+  return status;
+}
+
+int run_command(int argc, char** argv) {
   const std::string command = argv[1];
   record_command_line(argc, argv);
   try {
@@ -243,4 +287,20 @@ int main(int argc, char** argv) {
     std::cerr << "micarl: " << printable(e.what()) << "\n";
     return kBadInput;
   }
+}
+
+}  // namespace
+}  // namespace micarl
+
+int main(int argc, char** argv) {
+  using namespace micarl;
+  if (argc < 2) return usage();
+  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
+  // instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
+  // A closed pipe makes write(2) fail with EPIPE instead of killing the process silently (status
+  // 141): a run whose progress pipe closed goes on and stores its result (its progress lines are
+  // lost); a failed write to standard output gives exit 2 (checked_exit).
+  std::signal(SIGPIPE, SIG_IGN);
+  return checked_exit(run_command(argc, argv));
 }

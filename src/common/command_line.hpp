@@ -11,7 +11,10 @@ inline bool parse_command_line(int argc, char** argv, const boost::program_optio
                                boost::program_options::variables_map& vm,
                                const boost::program_options::positional_options_description& positional = {}) {
   namespace po = boost::program_options;
-  po::store(po::command_line_parser(argc, argv).options(options).positional(positional).run(), vm);
+  // Exact option names only (no `--res` for `--results`); positional arguments only where the
+  // command declares them (an empty description refuses any).
+  const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+  po::store(po::command_line_parser(argc, argv).options(options).positional(positional).style(style).run(), vm);
   if (vm.count("help")) {
     std::cout << options << "\n";
     return false;

@@ -49,6 +49,10 @@ OutputFile::OutputFile(std::string path, bool lock)
 OutputFile::~OutputFile() { discard(); }
 
 void OutputFile::discard() {
+  if (prepared_) {  // complete but never renamed: the target stays as it was
+    prepared_ = false;
+    ::unlink(temporary_.c_str());
+  }
   if (fd_ < 0) return;
   ::close(fd_);
   fd_ = -1;
@@ -78,7 +82,9 @@ void OutputFile::flush() {
   buffer_.clear();
 }
 
-void OutputFile::commit() {
+void OutputFile::prepare() {
+  if (prepared_) return;
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": the file is already closed");
   flush();
   // The data reaches the disk before the name points at it: after a crash the target is either
   // the old file or the complete new one.
@@ -90,6 +96,12 @@ void OutputFile::commit() {
     ::unlink(temporary_.c_str());
     throw OutputError("cannot write " + path_ + " (closing " + temporary_ + "): " + std::strerror(error));
   }
+  prepared_ = true;
+}
+
+void OutputFile::commit() {
+  prepare();
+  prepared_ = false;
   if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int error = errno;
     ::unlink(temporary_.c_str());

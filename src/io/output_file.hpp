@@ -41,7 +41,11 @@ class OutputFile {
   // Pushes what was written so far to the kernel (after a results row: `tail -f` shows it).
   void flush();
 
-  // Flush, fsync, close, rename over the target, fsync of the directory. Throws OutputError.
+  // Flush, fsync and close: the temporary is complete on disk, the target not touched yet (a
+  // later commit() only renames). Throws OutputError (the temporary removed).
+  void prepare();
+  // Flush, fsync, close (unless prepare() did), rename over the target, fsync of the directory.
+  // Throws OutputError.
   void commit();
 
  private:
@@ -51,6 +55,7 @@ class OutputFile {
   std::string path_, temporary_;
   std::unique_ptr<WriterLock> lock_;
   int fd_ = -1;
+  bool prepared_ = false;  // closed, complete, not yet renamed
   std::string buffer_;  // bytes not yet handed to write(2)
 };
 

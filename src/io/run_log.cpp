@@ -3,6 +3,8 @@
 #include "io/provenance.hpp"
 #include "common/input_checks.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -202,18 +204,21 @@ void RunLog::add(const RunRow& row) {
 
 void RunLog::finish() {
   if (!file_) return;
-  // RESULT.provenance first: a results file under its final name always has its provenance.
-  const std::string provenance_file = provenance_path(path_);
-  OutputFile provenance(provenance_file);
+  // RESULT.provenance is written to its temporary and synced first, but renamed into place only
+  // after the result's own rename succeeded: a failed rename leaves both the old result and its
+  // old provenance exactly as they were.
+  OutputFile provenance(provenance_path(path_));
   provenance.write(provenance_text(elapsed_seconds(), resumed_));
-  provenance.commit();
+  provenance.prepare();
+  file_->commit();  // on failure the provenance's temporary is removed as `provenance` unwinds
+  file_.reset();
   try {
-    file_->commit();
+    provenance.commit();
   } catch (const OutputError&) {
-    std::remove(provenance_file.c_str());  // it would describe a result that was not stored
+    // The old provenance would describe another result: none is better than a false one.
+    ::unlink(provenance.path().c_str());
     throw;
   }
-  file_.reset();
 }
 
 }  // namespace micarl

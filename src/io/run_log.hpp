@@ -67,8 +67,10 @@ class RunLog {
   // Checks the row for divergence, appends it and prints a progress line to stderr.
   void add(const RunRow& row);
 
-  // The run is complete: its provenance is written beside FILE (src/io/provenance.hpp), then the
-  // temporary becomes FILE (OutputError if either cannot).
+  // The run is complete: its provenance is written to a temporary beside FILE and synced
+  // (src/io/provenance.hpp), the result's temporary becomes FILE, and only then the provenance's
+  // temporary becomes FILE's provenance (OutputError if any step cannot; the old provenance stays
+  // until the result is in place).
   void finish();
 
   // Checkpoints: the rows so far and the seconds they took; resume() writes them back into a

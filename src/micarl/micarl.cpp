@@ -392,7 +392,7 @@ void add_micarl_options(po::options_description& o) {
 
 void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   const MicaRLSettings s = micarl_settings(vm);
-  check_micarl_limits(s, spec.env_id);     // float range and memory, before any work
+  check_micarl_limits(s, spec.env_id, std::max(spec.eval_episodes, spec.eval_end_episodes));  // before any work
   MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
   Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
   // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.
@@ -484,7 +484,9 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
 Algorithm micarl_algorithm() {
   return {"micarl", "the paper's algorithm (Alg. 1): cascade network, Boltzmann policy over the sum of past Q",
           add_micarl_options, run_micarl, [](const po::variables_map& vm, const RunSpec& spec) {
-            return micarl_run_seconds(micarl_settings(vm), make_environment(spec.env_id)->observation_size());
+            const MicaRLSettings s = micarl_settings(vm);
+            check_micarl_limits(s, spec.env_id, std::max(spec.eval_episodes, spec.eval_end_episodes));  // as a run
+            return micarl_run_seconds(s, make_environment(spec.env_id)->observation_size());
           }};
 }
 

@@ -41,7 +41,13 @@ double micarl_run_seconds(const MicaRLSettings& s, int input_size) {
   return s.samples * per_state * kSecondsPerMultiplyAdd + transitions * kSecondsPerTransition;
 }
 
-void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {
+double micarl_evaluation_bytes(const MicaRLSettings& s, int input_size, int actions, int episodes) {
+  const double features = input_size + static_cast<double>(s.iterations) * s.block_size;
+  constexpr double kEnvironmentCopyBytes = 1024;  // an environment, its random stream and bookkeeping
+  return episodes * (kEnvironmentCopyBytes + 4.0 * (input_size + features + 3.0 * actions) + 8.0 * input_size);
+}
+
+void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id, int evaluation_episodes) {
   const auto env = make_environment(env_id);
   char message[512];
   const double logit = micarl_logit_bound(s, env->max_abs_reward());
@@ -53,13 +59,25 @@ void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id) {
                   logit, kLargestLogit);
     throw ConfigError(message);
   }
-  const double needed = micarl_memory_bytes(s, env->observation_size(), env->action_count());
+  const double needed = micarl_memory_bytes(s, env->observation_size(), env->action_count()) +
+                        micarl_evaluation_bytes(s, env->observation_size(), env->action_count(), evaluation_episodes);
   const double available = machine_memory_bytes();
   if (available > 0 && needed > available) {
     std::snprintf(message, sizeof message,
                   "this run needs about %.3g GB of memory at its last iteration (--n %d, --iterations %d, --samples %d, "
-                  "--envs %d), more than the %.3g GB this machine has (MemTotal in /proc/meminfo)",
+                  "--envs %d, with its evaluation episodes), more than the %.3g GB this machine has (MemTotal in /proc/meminfo)",
                   needed / 1e9, s.block_size, s.iterations, s.samples, s.envs, available / 1e9);
+    throw ConfigError(message);
+  }
+  if (s.iterations > kMostRows)
+    throw ConfigError("--iterations " + std::to_string(s.iterations) + ": at most " + std::to_string(kMostRows) +
+                      " rows a run (each row rewrites and syncs a checkpoint holding every row so far)");
+  const double seconds = micarl_run_seconds(s, env->observation_size());
+  if (!(seconds <= kLongestRunSeconds)) {
+    std::snprintf(message, sizeof message,
+                  "this run would take about %.3g years on one core (--n %d, --iterations %d, --samples %d, --epochs %d): "
+                  "at most a year is accepted",
+                  seconds / kLongestRunSeconds, s.block_size, s.iterations, s.samples, s.epochs);
     throw ConfigError(message);
   }
 }

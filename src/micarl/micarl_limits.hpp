@@ -27,7 +27,19 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
 // transition. Its two constants fit the measured CartPole n = 10 (31 s) and Acrobot n = 50 (547 s).
 double micarl_run_seconds(const MicaRLSettings& s, int input_size);
 
-// ConfigError when the logit bound or the memory (vs MemTotal) is exceeded.
-void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id);
+// Bytes the evaluation episodes of one row hold at once (they run side by side): per episode an
+// environment copy, its observation and, through the cascade, its features, logits and actions.
+double micarl_evaluation_bytes(const MicaRLSettings& s, int input_size, int actions, int episodes);
+
+// The longest run accepted: a year on one core of the machine of REPRODUCE.md (the paper's longest
+// run takes 15 minutes; --epochs 2000000000 or --iterations 100000 would never end, the run's
+// checkpoint and lock held all along). And the most rows: 10 000 (the paper's runs have 100;
+// each row rewrites and syncs a checkpoint that holds every row so far).
+constexpr double kLongestRunSeconds = 365.0 * 86400;
+constexpr long kMostRows = 10000;
+
+// ConfigError when the logit bound, the memory of the run and its evaluation episodes (vs
+// MemTotal), the rows or the wall time (above) are exceeded. `--estimate-seconds` checks the same.
+void check_micarl_limits(const MicaRLSettings& s, const std::string& env_id, int evaluation_episodes = 0);
 
 }  // namespace micarl
