@@ -2,12 +2,14 @@
 
 #include <boost/program_options.hpp>
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <limits>
 #include <vector>
 
@@ -52,7 +54,7 @@ class Parser {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(begin, &end);
-    if (field.empty() || end != begin + field.size() || errno == ERANGE)
+    if (field.empty() || std::isspace(static_cast<unsigned char>(field[0])) || end != begin + field.size() || errno == ERANGE)
       fail(std::string("bad number '") + printable(field) + "' in column " + column);
     return v;
   }
@@ -62,7 +64,7 @@ class Parser {
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(begin, &end, 10);
-    if (field.empty() || end != begin + field.size() || errno == ERANGE)
+    if (field.empty() || std::isspace(static_cast<unsigned char>(field[0])) || end != begin + field.size() || errno == ERANGE)
       fail(std::string("bad integer '") + printable(field) + "' in column " + column);
     return v;
   }
@@ -159,8 +161,15 @@ ReplayReport replay_reference(const std::string& path, const std::string& env_id
   } catch (const std::invalid_argument& e) {
     throw ReplayError(path + ": " + e.what());
   }
-  std::ifstream in(path);
-  if (!in) throw ReplayError(path + ": cannot open the file (" + std::strerror(errno) + ")");
+  // Read whole first: a FIFO or device is refused before it is opened for reading (no hang), and
+  // the file is at most kReferenceFileLimit bytes.
+  std::istringstream in;
+  try {
+    in.str(read_input_file(path, kReferenceFileLimit));
+  } catch (const InputFileError& e) {
+    if (e.error) throw ReplayError(path + ": cannot open the file (" + std::strerror(e.error) + ")");
+    throw ReplayError(e.what());
+  }
 
   const int S = per_step.env->state_size(), O = per_step.env->observation_size(), A = per_step.env->action_count();
   const std::size_t columns = 3 + S + O + 3;
@@ -207,6 +216,10 @@ ReplayReport replay_reference(const std::string& path, const std::string& env_id
 
     if (action == -1 || row_t == 0) {
       if (action != -1 || row_t != 0) p.fail("a reset row needs t = 0 and action = -1");
+      // Episodes are numbered 0, 1, 2, ... in order (a reset row out of sequence is refused).
+      if (row_episode != (after_reset ? episode + 1 : 0))
+        p.fail("a reset row of episode " + std::to_string(row_episode) + " where episode " +
+               std::to_string(after_reset ? episode + 1 : 0) + " comes next");
       for (Replayer* r : {&per_step, &chained}) {
         r->env->set_state(reference_state.data());
         r->env->set_elapsed_steps(0);

@@ -100,8 +100,15 @@ bool parse_number(const std::string& f, double& x) {
 ResultsTable read_results(const std::string& path, ResultsKind kind) {
   struct stat info;
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw ResultsFileError(path + ": is a directory");
-  std::ifstream in(path);
-  if (!in) throw ResultsFileError(path + ": cannot read: " + std::strerror(errno));
+  // Read whole first: a FIFO or device (/dev/zero) is refused before it is opened for reading,
+  // and no results file is larger than kResultsFileLimit.
+  std::istringstream in;
+  try {
+    in.str(read_input_file(path, kResultsFileLimit));
+  } catch (const InputFileError& e) {
+    if (e.error) throw ResultsFileError(path + ": cannot read: " + std::strerror(e.error));
+    throw ResultsFileError(e.what());
+  }
   ResultsTable table;
   table.path = path;
   std::string line;
