@@ -67,6 +67,7 @@ help:
 	@echo "make provenance    stored runs without a clean provenance file run again; the same bytes get the re-run's"
 	@echo "make eval-end      stored runs without the eval_end column run again; the same bytes in every old column: replaced"
 	@echo "make test-pipeline runs killed and resumed, figures from a fixture tree, a malformed result (CI)"
+	@echo "make test-faults   the hostile probe of issue 20: damaged checkpoints, outputs over inputs, FIFOs, limits (CI)"
 	@echo "make check-results re-run a sample of the stored runs and compare them byte for byte (ALL=1: every run)"
 	@echo "make paper         paper/article.pdf, the replication article (installs TeX when missing)"
 	@echo "make list-runs     the runs still missing, one a line (RUNS=, SELECT='sweep/*'); list-all-runs: all of them"
@@ -401,6 +402,15 @@ remake/%: | $(MICARL)
 test-pipeline: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/pipeline/run $(BUILD)/micarl
+
+# The hostile probe of issue 20 as a suite (tests/faults/run), for real in a scratch folder: every
+# byte of a checkpoint flipped, outputs over inputs, FIFOs and devices as inputs, unbounded runs, a
+# loose command line, failed writes to stdout; each must give exit 2 with a clear message (or the
+# uninterrupted bytes) and leave every stored file as it was. About a minute.
+.PHONY: test-faults
+test-faults: deps
+	@$(MAKE) --no-print-directory $(BUILD)/micarl
+	@tests/faults/run $(BUILD)/micarl
 
 .PHONY: list-runs list-all-runs slurm parallel test-scaleout
 list-runs:
