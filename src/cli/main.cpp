@@ -186,15 +186,20 @@ int train(int argc, char** argv) {
   po::variables_map vm;
   // No positional arguments (`train ... x.csv` without --out would store nothing; `--eta 0.1 0.5`
   // would use 0.1): an empty positional description refuses them.
-  try {
-    po::store(po::command_line_parser(argc, argv).options(accepted).positional({}).style(kExactStyle).run(), vm);
-  } catch (const po::too_many_positional_options_error&) {
-    std::string words;
-    for (int i = 1; i < argc; ++i)
-      if (argv[i][0] != '-' && (i == 1 || argv[i - 1][0] != '-' || std::string(argv[i - 1]).find('=') != std::string::npos))
-        words += std::string(words.empty() ? "" : ", ") + "'" + printable(argv[i]) + "'";
-    throw ConfigError("a value without an option is refused (" + (words.empty() ? std::string("a second value of one option") : words) +
-                      "): every value follows its option, as --out FILE");
+  {
+    // Every word without an option before it is collected, to be refused by name.
+    std::vector<std::string> words;
+    po::options_description parsing;
+    parsing.add(accepted).add_options()("positional-words", po::value(&words)->multitoken());
+    po::positional_options_description positional;
+    positional.add("positional-words", -1);
+    po::store(po::command_line_parser(argc, argv).options(parsing).positional(positional).style(kExactStyle).run(), vm);
+    if (vm.count("positional-words")) {
+      std::string list;
+      for (const auto& w : vm["positional-words"].as<std::vector<std::string>>())
+        list += std::string(list.empty() ? "" : ", ") + "'" + printable(w) + "'";
+      throw ConfigError("a value without an option is refused (" + list + "): every value follows its option, as --out FILE");
+    }
   }
   if (vm.count("config"))  // values already set on the command line stay
     store_config(vm["config"].as<std::string>(), accepted, vm, /*allow_unregistered=*/false);
