@@ -1,5 +1,6 @@
 #include "io/provenance.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "common/cpu_check.hpp"
+#include "common/input_checks.hpp"
 
 // Set by the Makefile for this file only (src/io/provenance.o is rebuilt whenever build/source-id
 // changes: a commit, an edit): the source's commit and state, a hash of the source files, the
@@ -138,7 +140,14 @@ std::string provenance_path(const std::string& results_path) {
 
 std::map<std::string, std::string> read_provenance(const std::string& path) {
   std::map<std::string, std::string> values;
-  std::ifstream in(path);
+  // Read whole first: a FIFO or device is refused before it is opened for reading (no hang).
+  std::istringstream in;
+  try {
+    in.str(read_input_file(path, kConfigFileLimit));
+  } catch (const InputFileError& e) {
+    if (e.error) return values;  // missing or unreadable: no provenance, as before
+    throw std::invalid_argument(e.what());
+  }
   const auto trimmed = [](const std::string& s) {
     const auto first = s.find_first_not_of(" \t\r"), last = s.find_last_not_of(" \t\r");
     return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
