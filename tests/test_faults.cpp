@@ -88,7 +88,7 @@ TEST_CASE("sha256 gives the FIPS 180-4 digests") {
         "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST_CASE("every byte of a checkpoint flipped, one at a time: each flip is refused as damaged before it is read") {
+TEST_CASE("every byte and every bit of a checkpoint flipped, one at a time: each flip is refused as damaged before it is read") {
   fresh_dir();
   const std::string result = kDir + "/run.csv";
   micarl::CheckpointWriter state = saved_log(kRow1 + kRow2, 2, 0.25);
@@ -100,18 +100,23 @@ TEST_CASE("every byte of a checkpoint flipped, one at a time: each flip is refus
   const std::string saved = read_text(result + ".checkpoint");
   REQUIRE(saved.size() > 100);
   REQUIRE(checkpoint_error([&] { REQUIRE(checkpoint.load()); }) == "");  // as saved: loads
-  int refused = 0;
-  for (std::size_t i = 0; i < saved.size(); ++i) {
-    std::string damaged = saved;
-    damaged[i] = static_cast<char>(damaged[i] ^ 0xFF);
-    write_bytes(result + ".checkpoint", damaged);
-    const std::string message = checkpoint_error([&] { checkpoint.load(); });
-    CAPTURE(i);
-    CHECK(message.find("checkpoint " + result + ".checkpoint is damaged") != std::string::npos);
-    CHECK(message.find("remove it to start the run over") != std::string::npos);
-    refused += !message.empty();
-  }
-  CHECK(refused == static_cast<int>(saved.size()));
+  // Every byte inverted, then every single bit flipped (the probe's flips were of one bit).
+  int refused = 0, flips = 0;
+  for (int mask : {0xFF, 0x01, 0x02, 0x04, 0x08, 0x10, 0x20, 0x40, 0x80})
+    for (std::size_t i = 0; i < saved.size(); ++i) {
+      std::string damaged = saved;
+      damaged[i] = static_cast<char>(damaged[i] ^ mask);
+      write_bytes(result + ".checkpoint", damaged);
+      const std::string message = checkpoint_error([&] { checkpoint.load(); });
+      if (message.find("checkpoint " + result + ".checkpoint is damaged") != std::string::npos &&
+          message.find("remove it to start the run over") != std::string::npos)
+        ++refused;
+      else
+        FAIL_CHECK("byte " << i << " ^ " << mask << ": " << message);
+      ++flips;
+    }
+  CHECK(refused == flips);
+  CHECK(flips == 9 * static_cast<int>(saved.size()));
   fs::remove_all(kDir);
 }
 
