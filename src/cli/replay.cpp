@@ -1,4 +1,5 @@
 #include "cli/replay.hpp"
+#include "io/run_log.hpp"
 
 #include <boost/program_options.hpp>
 #include <cerrno>
@@ -79,17 +80,6 @@ class Parser {
   const std::string& path_;
   long line_;
 };
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 std::string expected_header(int state_size, int observation_size) {
   std::string h = "episode,t,action";
@@ -200,7 +190,7 @@ ReplayReport replay_reference(const std::string& path, const std::string& env_id
                std::to_string(O) + " observation values): expected '" + header + "'");
       continue;
     }
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = csv_fields(line);
     if (f.size() != columns)
       p.fail("expected " + std::to_string(columns) + " columns, found " + std::to_string(f.size()));
 

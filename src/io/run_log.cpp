@@ -28,6 +28,17 @@ std::string duration(double seconds) {
 
 }  // namespace
 
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
 std::string csv_number(double x) {
   if (std::isnan(x)) return "nan";
   char buf[32];
@@ -68,17 +79,6 @@ namespace {
 // any limit of the trainer; 1e300 or NaN would write a 60-character or `nan` seconds column.)
 constexpr double kLargestSavedSeconds = 10 * 365.25 * 86400;
 
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
-
 // A decimal integer exactly as std::to_string writes it (no sign, no leading zero, no space).
 bool canonical_integer(const std::string& text, long& value) {
   if (text.empty() || text.size() > 18 || text.find_first_not_of("0123456789") != std::string::npos) return false;
@@ -102,7 +102,7 @@ void RunLog::check_saved_rows(const CheckpointReader& in) const {
   if (rows_ < 0 || rows_ > total_rows_) in.fail("a row count out of range (" + std::to_string(rows_) + ")");
   if (!std::isfinite(seconds_before_) || seconds_before_ < 0 || seconds_before_ > kLargestSavedSeconds)
     in.fail("an elapsed time that is not a finite number of seconds from 0 to 10 years");
-  const auto columns = fields_of(header(schema_)), names = columns;
+  const auto columns = csv_fields(header(schema_)), names = columns;
   const std::size_t seconds_column = 8;  // iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds
   long row = 0, previous_steps = 0;
   double previous_seconds = 0;
@@ -114,7 +114,7 @@ void RunLog::check_saved_rows(const CheckpointReader& in) const {
     start = end + 1;
     ++row;
     const std::string where = "saved row " + std::to_string(row);
-    const auto fields = fields_of(line);
+    const auto fields = csv_fields(line);
     if (fields.size() != columns.size()) in.fail(where + " has " + std::to_string(fields.size()) + " fields, not " +
                                                  std::to_string(columns.size()));
     long iteration = 0, steps = 0, hidden = 0;

@@ -16,6 +16,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "io/checkpoint.hpp"
 #include "io/output_file.hpp"
@@ -52,6 +53,8 @@ struct Divergence : std::runtime_error {
 
 // x as results files store numbers: "%.9g", or "nan" for not applicable.
 std::string csv_number(double x);
+// The comma-separated fields of one line, as written (an empty line is one empty field).
+std::vector<std::string> csv_fields(const std::string& line);
 
 class RunLog {
  public:
