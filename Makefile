@@ -463,10 +463,11 @@ test-scaleout: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
 	@tests/scaleout/run
 
-# The authors' own code, run at the settings where this reproduction disagrees (make authors-runs).
-include scripts/authors/authors.mk
-# make authors-fixture AUTHORS_CODE=DIR: the fixture of tests/test_authors_iteration.cpp, from the authors' code.
-include scripts/fixture/fixture.mk
+# The authors' own code, run at the settings where this reproduction disagrees (make authors-runs),
+# and make authors-fixture AUTHORS_CODE=DIR (the fixture of tests/test_authors_iteration.cpp). Optional
+# includes: `make parallel SHARED=0` sends a machine this Makefile alone, whose run rules need neither.
+-include scripts/authors/authors.mk
+-include scripts/fixture/fixture.mk
 
 clean:
 	rm -rf build build-portable $(BUILD)
