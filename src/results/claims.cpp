@@ -668,6 +668,8 @@ Passes entropy_always_at_least(double line) {
   };
 }
 
+Measurement grid_not_run(const std::string& missing);  // (with the grid's checks, below)
+
 void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
   const std::string env = "MountainCar-v0", base = micarl_config(in, env);
   for (const std::string& m : {base, base + "-envs1"}) {
@@ -709,10 +711,7 @@ void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
                      m.passes += final_value(read_results(path), "reward") <= -199;
                      ++m.seeds;
                    }
-                 if (!missing.empty()) {
-                   m.not_run = "the sweep is not complete (for example " + missing + " is missing): run `make sweep`";
-                   return m;
-                 }
+                 if (!missing.empty()) return grid_not_run(missing);
                  m.method = Method::exact;
                  m.unit = "settings";
                  m.estimate = static_cast<double>(m.passes) / m.seeds;
@@ -791,15 +790,16 @@ Grid load_grid(const ClaimInputs& in) {
         }
   return g;
 }
-Measurement grid_not_run(const Grid& g) {
+// A grid check before the sweep is complete: `missing` names a run it lacks.
+Measurement grid_not_run(const std::string& missing) {
   Measurement m;
-  m.not_run = "the sweep is not complete (for example " + g.missing + " is missing): run `make sweep`";
+  m.not_run = "the sweep is not complete (for example " + missing + " is missing): run `make sweep`";
   return m;
 }
 
 Measurement eta_against_n(Runs& r) {
   const Grid g = load_grid(r.inputs());
-  if (!g.missing.empty()) return grid_not_run(g);
+  if (!g.missing.empty()) return grid_not_run(g.missing);
   Measurement m;
   m.method = Method::verdict_given;
   int eta_wins = 0;
@@ -827,11 +827,7 @@ Measurement eta_against_n(Runs& r) {
 
 Measurement epochs_similar(Runs& r) {
   const EpochGrid g = epoch_grid(r.inputs());
-  if (!g.complete) {
-    Measurement m;
-    m.not_run = "the sweep is not complete (for example " + g.missing + " is missing): run `make sweep`";
-    return m;
-  }
+  if (!g.complete) return grid_not_run(g.missing);
   std::string per_env;
   for (const auto& [env, count] : g.differ_by_env) per_env += (per_env.empty() ? "" : ", ") + env + " " + std::to_string(count);
   const int cells = static_cast<int>(g.relative.size());
@@ -854,7 +850,7 @@ Measurement epochs_similar(Runs& r) {
 // how far the grid's best setting ends above the paper's (seed 1 each).
 Measurement reported_setting_best(Runs& r) {
   const Grid g = load_grid(r.inputs());
-  if (!g.missing.empty()) return grid_not_run(g);
+  if (!g.missing.empty()) return grid_not_run(g.missing);
   Measurement m;
   m.method = Method::verdict_given;
   int within = 0;
