@@ -138,7 +138,7 @@ test: deps
 # mathematics and the optimizers (the command-line tests exercise build/micarl, not this build).
 test-portable: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests
-	@set -o pipefail; build-portable/tests -sf='*test_kernels*,*test_micarl.cpp,*test_optimizers*' \
+	@set -o pipefail; build-portable/tests -sf='*test_kernels*,*test_micarl.cpp,*test_fan_in*,*test_optimizers*' \
 	  | tee build-portable/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
 	       END { printf "portable kernels: %d passed, %d failed\n", p, f }' build-portable/tests.log; exit $$status

@@ -1,7 +1,7 @@
 // The benchmark program of `make bench`. Figures are measured in one run, so ratios between
 // them (for example training GFLOP/s against the machine's own FMA peak) are meaningful even on
 // a shared, noisy machine. `build/bench PART...` runs only those parts (kernels, environments,
-// micarl, baselines); the FP32 peak is always measured first.
+// micarl, baselines, cost); the FP32 peak is always measured first.
 #include <cstring>
 
 #include "bench.hpp"
@@ -17,5 +17,6 @@ int main(int argc, char** argv) {
   if (wanted("environments")) micarl::bench::environments();
   if (wanted("micarl")) micarl::bench::micarl();
   if (wanted("baselines")) micarl::bench::baselines();
+  if (wanted("cost")) micarl::bench::cost();
   return 0;
 }

@@ -38,5 +38,6 @@ double fma_peak_fp32();  // GFLOP/s measured by kernels() (0 without AVX-512)
 void environments();  // tests/bench_environments.cpp
 void micarl();        // tests/bench_micarl.cpp
 void baselines();     // tests/bench_baselines.cpp
+void cost();          // tests/bench_micarl.cpp: seconds per iteration, full cascade and --fan-in
 
 }  // namespace micarl::bench

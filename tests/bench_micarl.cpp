@@ -3,7 +3,9 @@
 // run. Networks of the last iterations are built quickly from random frozen blocks; the timed
 // code is the real training code.
 #include <Eigen/Core>
+#include <cmath>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "bench.hpp"
@@ -16,7 +18,7 @@ namespace {
 // Appends `blocks` frozen blocks with PyTorch's default weights (uniform in ±1/sqrt(fan_in)).
 void grow_randomly(CascadeQNetwork& net, int blocks, Rng& rng) {
   for (int k = 0; k < blocks; ++k) {
-    const int d = net.feature_size();
+    const int d = net.block_input_size(net.blocks());  // every feature, or the fan-in's
     const double bound = 1 / std::sqrt(static_cast<double>(d));
     Eigen::MatrixXf w(d, net.block_size());
     Eigen::VectorXf b(net.block_size());
@@ -148,7 +150,37 @@ void cartpole_iterations() {
   }
 }
 
+// Seconds of one iterate() (collection, block, 64 epochs, merge; no evaluation) for Acrobot, n = 50,
+// at iterations 50, 100, 200 and 300 (a network of i - 1 random frozen blocks), for the paper's
+// cascade and for --fan-in 50; and each one's log-log slope over the four (least squares): about 2
+// when acting's quadratic cost dominates, at most 1 when the cost per iteration grows linearly.
 }  // namespace
+
+void cost() {
+  const int iterations[] = {50, 100, 200, 300};
+  for (int fan_in : {CascadeQNetwork::kAllUnits, 50}) {
+    const std::string name = fan_in == CascadeQNetwork::kAllUnits ? "full" : "fan_in_" + std::to_string(fan_in);
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int i : iterations) {
+      MicaRLSettings s;
+      s.block_size = 50;
+      s.eta = 1;
+      s.iterations = 300;
+      s.fan_in = fan_in;
+      MicaRL agent("Acrobot-v1", s, 1);
+      Rng rng(5);
+      grow_randomly(agent.mutable_network(), i - 1, rng);
+      const auto start = thread_cpu_clock::now();
+      agent.iterate();
+      const double seconds = seconds_since(start);
+      report(("micarl_acrobot_n50_" + name + "_iteration_" + std::to_string(i)).c_str(), seconds, "s");
+      const double x = std::log(double(i)), y = std::log(seconds);
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double k = std::size(iterations);
+    report(("micarl_acrobot_n50_" + name + "_slope").c_str(), (k * sxy - sx * sy) / (k * sxx - sx * sx), "x");
+  }
+}
 
 void micarl() {
   sgemm();

@@ -74,6 +74,13 @@ TEST_CASE("micarl: killed at random iterations and resumed, the same bytes as an
                10, 4);
 }
 
+TEST_CASE("micarl with a fan-in (blocks reading two ranges of the features): killed and resumed, the same bytes") {
+  check_resume("micarlfan",
+               "--algo micarl --env CartPole-v1 --n 4 --fan-in 6 --samples 20000 --epochs 16 --iterations 10 --envs 4 "
+               "--eval-episodes 2 --seed 4",
+               10, 4);
+}
+
 TEST_CASE("micarl with one environment copy on Pendulum (cached trigonometry, episodes across rows)") {
   check_resume("micarl1",
                "--algo micarl --env Pendulum-v1 --n 3 --samples 15000 --epochs 12 --iterations 8 --envs 1 "

@@ -170,3 +170,26 @@ TEST_CASE("micarl train --help lists every option with its default") {
   }
   std::remove("build/test_mc_help.txt");
 }
+
+TEST_CASE("--fan-in on the command line: all or a whole number; refused otherwise and with bf16; recorded when given") {
+  using micarl::testing::read_text;
+  using micarl::testing::run_trainer;
+  const std::string args = "--algo micarl --env CartPole-v1 --n 3 --samples 400 --epochs 2 --iterations 3 --envs 4 "
+                           "--eval-episodes 1 --eval-end-episodes 2 --seed 3";
+  for (const char* bad : {"-1", "x", "2.5", "", "3units"}) {
+    CAPTURE(bad);
+    CHECK(run_trainer(args + " --fan-in '" + bad + "' --out build/test_fan_bad.csv", "build/test_fan.out", "build/test_fan.err") == 2);
+    CHECK(read_text("build/test_fan.err").find("--fan-in must be all or a whole number") != std::string::npos);
+  }
+  CHECK(run_trainer(args + " --fan-in 3 --precision bf16 --out build/test_fan_bad.csv", "build/test_fan.out", "build/test_fan.err") == 2);
+  CHECK(run_trainer(args + " --print-settings", "build/test_fan_default.txt", "build/test_fan.err") == 0);
+  CHECK(read_text("build/test_fan_default.txt").find("fan-in") == std::string::npos);  // the paper's runs' records unchanged
+  CHECK(run_trainer(args + " --fan-in 3 --print-settings", "build/test_fan_given.txt", "build/test_fan.err") == 0);
+  CHECK(read_text("build/test_fan_given.txt").find("fan-in=3\n") != std::string::npos);
+  // A fan-in of all the units a run will have is the default run, byte for byte (but its seconds).
+  REQUIRE(run_trainer(args + " --out build/test_fan_all.csv", "build/test_fan.out", "build/test_fan.err") == 0);
+  REQUIRE(run_trainer(args + " --fan-in 6 --out build/test_fan_6.csv", "build/test_fan.out", "build/test_fan.err") == 0);
+  REQUIRE(run_trainer(args + " --fan-in 2 --out build/test_fan_2.csv", "build/test_fan.out", "build/test_fan.err") == 0);
+  CHECK(micarl::testing::without_seconds("build/test_fan_all.csv") == micarl::testing::without_seconds("build/test_fan_6.csv"));
+  CHECK(micarl::testing::without_seconds("build/test_fan_all.csv") != micarl::testing::without_seconds("build/test_fan_2.csv"));
+}

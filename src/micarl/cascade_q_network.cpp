@@ -14,10 +14,11 @@ Activation parse_activation(const std::string& name) {
 
 const char* activation_name(Activation a) { return a == Activation::tanh ? "tanh" : "relu"; }
 
-CascadeQNetwork::CascadeQNetwork(int input_size, int action_count, int block_size, Activation activation)
-    : input_size_(input_size), action_count_(action_count), block_size_(block_size), activation_(activation) {
+CascadeQNetwork::CascadeQNetwork(int input_size, int action_count, int block_size, Activation activation, int fan_in)
+    : input_size_(input_size), action_count_(action_count), block_size_(block_size), activation_(activation), fan_in_(fan_in) {
   if (input_size < 1 || action_count < 1 || block_size < 1)
     throw std::invalid_argument("a cascade network needs positive input, action and block sizes");
+  if (fan_in < 0 && fan_in != kAllUnits) throw std::invalid_argument("a cascade network's fan-in is a number of units, or all");
   // Q_0 = 0 and the empty sum: both heads start at zero.
   q_weights_.setZero(action_count, input_size);
   sum_weights_.setZero(action_count, input_size);
@@ -54,10 +55,23 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
     columns_.resize(m);
     for (Eigen::Index c = 0; c < m; ++c) columns_[c] = features.col(c).data();
     for (int k = first_block; k < blocks(); ++k) {
-      const int d = block_input_size(k);
-      kernels::dot_products<float>(d, static_cast<int>(m), columns_.data(), block_size_, block_weights_t_[k].data(), d,
-                                   features.data() + d, features.outerStride(), 1);
-      auto h = features.middleRows(d, block_size_);
+      // Block k's rows start where its inputs end: row = input + k n.
+      const int d = block_input_size(k), row = input_size_ + k * block_size_, first = block_recent_first(k);
+      const float* w = block_weights_t_[k].data();
+      if (first == input_size_) {  // one range, rows [0, d): every earlier unit
+        kernels::dot_products<float>(d, static_cast<int>(m), columns_.data(), block_size_, w, d,
+                                     features.data() + row, features.outerStride(), 1);
+      } else {  // the input rows, then the recent units' rows [first, row), read in place
+        kernels::dot_products<float>(input_size_, static_cast<int>(m), columns_.data(), block_size_, w, d,
+                                     features.data() + row, features.outerStride(), 1);
+        recent_columns_.resize(m);
+        for (Eigen::Index c = 0; c < m; ++c) recent_columns_[c] = columns_[c] + first;
+        recent_.resize(block_size_, m);
+        kernels::dot_products<float>(d - input_size_, static_cast<int>(m), recent_columns_.data(), block_size_,
+                                     w + input_size_, d, recent_.data(), block_size_, 1);
+        features.middleRows(row, block_size_) += recent_;
+      }
+      auto h = features.middleRows(row, block_size_);
       h.colwise() += block_bias_[k];
       activate(activation_, h);
     }
@@ -65,13 +79,30 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
   }
   scratch_.resize(m, block_size_);
   for (int k = first_block; k < blocks(); ++k) {
-    const int d = block_input_size(k);
     // h_k = act(W_k phi_{k-1} + b_k), computed as (m x n) = phi_{k-1}^T W_k^T: states on the rows.
-    scratch_.noalias() = features.topRows(d).transpose() * block_weights_t_[k];
+    block_products(k, features, scratch_);
     scratch_.rowwise() += block_bias_[k].transpose();
     activate(activation_, scratch_);
-    features.middleRows(d, block_size_) = scratch_.transpose();
+    features.middleRows(input_size_ + k * block_size_, block_size_) = scratch_.transpose();
   }
+}
+
+void CascadeQNetwork::block_products(int k, const Eigen::Ref<const Eigen::MatrixXf>& features, Eigen::MatrixXf& out) const {
+  const int d = block_input_size(k), first = block_recent_first(k);
+  const Eigen::MatrixXf& w = block_weights_t_[k];
+  if (first == input_size_) {
+    out.noalias() = features.topRows(d).transpose() * w;
+    return;
+  }
+  // A fan-in block: the input rows and the recent units' rows, each against its weights' rows.
+  out.noalias() = features.topRows(input_size_).transpose() * w.topRows(input_size_);
+  out.noalias() += features.middleRows(first, d - input_size_).transpose() * w.bottomRows(d - input_size_);
+}
+
+double CascadeQNetwork::frozen_parameters() const {
+  double count = 0;
+  for (int k = 0; k < blocks(); ++k) count += double(block_input_size(k) + 1) * block_size_;
+  return count;
 }
 
 void CascadeQNetwork::features(const Eigen::Ref<const Eigen::MatrixXf>& states, Eigen::Ref<Eigen::MatrixXf> out) const {
@@ -91,8 +122,8 @@ void CascadeQNetwork::sum_values(const Eigen::Ref<const Eigen::MatrixXf>& featur
 
 void CascadeQNetwork::add_block(const Eigen::Ref<const Eigen::MatrixXf>& weights_t, const Eigen::Ref<const Eigen::VectorXf>& bias) {
   const int d = feature_size();
-  if (weights_t.rows() != d || weights_t.cols() != block_size_ || bias.size() != block_size_)
-    throw std::invalid_argument("add_block: a block reads all current features and has n units");
+  if (weights_t.rows() != block_input_size(blocks()) || weights_t.cols() != block_size_ || bias.size() != block_size_)
+    throw std::invalid_argument("add_block: a block reads the features of its fan-in (all, or the input and the recent units) and has n units");
   block_weights_t_.emplace_back(weights_t);
   block_bias_.emplace_back(bias);
   // Pad both heads with zero columns for the new units.

@@ -2,13 +2,19 @@
 //
 // Features phi_i(s) = concat(s, h_1(s), ..., h_i(s)): the raw input followed by every hidden
 // block. Block h_k has n units, one dense layer reading all of phi_{k-1}(s), then the activation.
-// Blocks are frozen once added. Two linear heads (with biases) read the whole feature vector:
+// Blocks are frozen once added.
+//
+// With a fan-in m (--fan-in, the variant Sec. 4 announces and the authors' code has as
+// `nb_inputs`, paper/settings.md): block k reads the d inputs and the m most recent hidden units
+// only, rows [0, d) and [d + k n - m, d + k n) of phi_{k-1}; with k n <= m that is all of
+// phi_{k-1}, the paper's cascade. The heads read every feature either way. Two linear heads (with biases) read the whole feature vector:
 //   Q head    q_weights * phi + q_bias      = Q_{i}(s, .)                  (the last Q-function)
 //   sum head  sum_weights * phi + sum_bias  = sum_{k<=i} Q_k(s, .)         (drives the policy)
 // Both start at zero. Every matrix is float32 and column-per-state: a batch of m states is an
 // (input_size x m) matrix, its features a (feature_size x m) matrix.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -21,7 +27,9 @@ const char* activation_name(Activation a);
 
 class CascadeQNetwork {
  public:
-  CascadeQNetwork(int input_size, int action_count, int block_size, Activation activation);
+  // fan_in: hidden units a block reads (besides the inputs); kAllUnits, every one (the paper's).
+  static constexpr int kAllUnits = -1;
+  CascadeQNetwork(int input_size, int action_count, int block_size, Activation activation, int fan_in = kAllUnits);
 
   int input_size() const { return input_size_; }
   int action_count() const { return action_count_; }
@@ -30,8 +38,19 @@ class CascadeQNetwork {
   int blocks() const { return static_cast<int>(block_weights_t_.size()); }
   int hidden_units() const { return blocks() * block_size_; }
   int feature_size() const { return input_size_ + hidden_units(); }
-  // Features read by block k (0-based): the input and blocks 0..k-1.
-  int block_input_size(int k) const { return input_size_ + k * block_size_; }
+  int fan_in() const { return fan_in_; }
+  // The hidden units block k (0-based) reads: blocks 0..k-1, or their last fan_in units.
+  int block_recent_units(int k) const {
+    const int before = k * block_size_;
+    return fan_in_ == kAllUnits ? before : std::min(fan_in_, before);
+  }
+  // Features read by block k: the input and its recent units (rows [0, input_size) and
+  // [block_recent_first(k), input_size + k n) of the features); the two ranges are one when the
+  // block reads every earlier unit.
+  int block_input_size(int k) const { return input_size_ + block_recent_units(k); }
+  int block_recent_first(int k) const { return input_size_ + k * block_size_ - block_recent_units(k); }
+  // The frozen blocks' weights and biases: what acting multiplies per state (the memory guard's count).
+  double frozen_parameters() const;
 
   // Frozen block k (0-based): weights stored transposed, (block_input_size(k) x n), one column per
   // unit (so that the products below put the states on the rows of the matrix kernel), bias (n).
@@ -55,8 +74,9 @@ class CascadeQNetwork {
   void q_values(const Eigen::Ref<const Eigen::MatrixXf>& features, Eigen::Ref<Eigen::MatrixXf> out) const;
   void sum_values(const Eigen::Ref<const Eigen::MatrixXf>& features, Eigen::Ref<Eigen::MatrixXf> out) const;
 
-  // Alg. 1 "add n neurons": appends a frozen block reading all current features, given by its
-  // transposed weights (feature_size x n) and bias (n); both heads are padded with zero columns
+  // Alg. 1 "add n neurons": appends a frozen block reading the current features it reads
+  // (block_input_size(blocks()) of them: all, or the input and the recent units), given by its
+  // transposed weights (that many rows x n) and bias (n); both heads are padded with zero columns
   // for the new units (so their outputs do not change).
   void add_block(const Eigen::Ref<const Eigen::MatrixXf>& weights_t, const Eigen::Ref<const Eigen::VectorXf>& bias);
 
@@ -81,14 +101,20 @@ class CascadeQNetwork {
   static void activate(Activation a, Eigen::Ref<Eigen::MatrixXf> u);
 
  private:
+  // Block k's pre-activations (m x n, states on the rows) from the two input ranges of `features`
+  // (fan-in blocks only: the Eigen products of the portable build).
+  void block_products(int k, const Eigen::Ref<const Eigen::MatrixXf>& features, Eigen::MatrixXf& out) const;
+
   int input_size_, action_count_, block_size_;
   Activation activation_;
+  int fan_in_;
   std::vector<Eigen::MatrixXf> block_weights_t_;
   std::vector<Eigen::VectorXf> block_bias_;
   Eigen::MatrixXf q_weights_, sum_weights_;
   Eigen::VectorXf q_bias_, sum_bias_;
   mutable Eigen::MatrixXf scratch_;  // (m x n) block outputs before they are stored as rows
-  mutable std::vector<const float*> columns_;  // the states' columns, for the kernels
+  mutable Eigen::MatrixXf recent_;   // (n x m) a fan-in block's products over its recent units
+  mutable std::vector<const float*> columns_, recent_columns_;  // the states' columns, for the kernels
 };
 
 }  // namespace micarl

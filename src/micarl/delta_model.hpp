@@ -12,6 +12,11 @@
 // X^T F forward and one product X G for the weight gradient (X: the d x B old features), by the
 // kernels of micarl_kernels.hpp on the states' columns in place (narrow F) or by Eigen.
 //
+// With a fan-in (BlockInputs: the block reads rows [0, head) and [recent_first, recent_first +
+// recent) of X only, d_b = head + recent of them), W_b^T is d_b x n and the layout is
+//   [ W_b^T (d_b x n) | W_do^T (d x A) | b_b (n) | W_dn (A x n) | b_d (A) ],
+// which for d_b = d is F's: the block's products read its two ranges in place, the head's all d.
+//
 // A template so that the tests can check the analytic gradient in double precision.
 #pragma once
 #include <Eigen/Core>
@@ -27,6 +32,14 @@
 
 namespace micarl {
 
+// The rows of the old features X that the new block reads: [0, head) and [recent_first,
+// recent_first + recent). all(d): every row, the paper's cascade.
+struct BlockInputs {
+  int head = 0, recent_first = 0, recent = 0;
+  static BlockInputs all(int d) { return {d, d, 0}; }
+  int size() const { return head + recent; }
+};
+
 template <class Scalar>
 class DeltaModel {
  public:
@@ -36,18 +49,31 @@ class DeltaModel {
 
   DeltaModel() = default;
   DeltaModel(int old_features, int block_size, int actions, Activation activation)
-      : d_(old_features), n_(block_size), a_(actions), activation_(activation) {}
+      : DeltaModel(old_features, block_size, actions, activation, BlockInputs::all(old_features)) {}
+  DeltaModel(int old_features, int block_size, int actions, Activation activation, BlockInputs inputs)
+      : d_(old_features), n_(block_size), a_(actions), activation_(activation), in_(inputs), db_(inputs.size()) {
+    if (in_.head < 0 || in_.recent < 0 || db_ > d_ || (in_.recent > 0 && (in_.recent_first < in_.head || in_.recent_first + in_.recent > d_)))
+      throw std::invalid_argument("DeltaModel: the block's input rows must lie within the old features");
+    if (db_ == d_ && in_.head != d_) throw std::invalid_argument("DeltaModel: a block reading every row is BlockInputs::all");
+  }
 
   int old_features() const { return d_; }
+  const BlockInputs& block_inputs() const { return in_; }
+  int block_input_size() const { return db_; }
+  // The block reads every row of X: F is one d x (n+A) matrix (the paper's cascade).
+  bool reads_all() const { return db_ == d_; }
   int block_size() const { return n_; }
   int actions() const { return a_; }
   Activation activation() const { return activation_; }
-  Eigen::Index parameter_count() const { return Eigen::Index(d_) * (n_ + a_) + n_ + a_ * n_ + a_; }
+  Eigen::Index parameter_count() const { return off_bb() + n_ + a_ * n_ + a_; }
 
   // Views of a flat parameter (or gradient) vector.
-  template <class P> auto fused(P* p) const { return Eigen::Map<Mat<P>>(p, d_, n_ + a_); }
-  template <class P> auto block_weights_t(P* p) const { return fused(p).leftCols(n_); }   // W_b^T (d x n)
-  template <class P> auto delta_old_t(P* p) const { return fused(p).rightCols(a_); }      // W_do^T (d x A)
+  template <class P> auto fused(P* p) const {  // F (d x (n+A)), when the block reads every row
+    if (!reads_all()) throw std::logic_error("DeltaModel::fused: a fan-in block's weights are not fused with the head's");
+    return Eigen::Map<Mat<P>>(p, d_, n_ + a_);
+  }
+  template <class P> auto block_weights_t(P* p) const { return Eigen::Map<Mat<P>>(p, db_, n_); }      // W_b^T (d_b x n)
+  template <class P> auto delta_old_t(P* p) const { return Eigen::Map<Mat<P>>(p + off_do(), d_, a_); }  // W_do^T (d x A)
   template <class P> auto block_bias(P* p) const { return Eigen::Map<Vec<P>>(p + off_bb(), n_); }
   template <class P> auto delta_new(P* p) const { return Eigen::Map<Mat<P>>(p + off_wdn(), a_, n_); }  // W_dn
   template <class P> auto delta_bias(P* p) const { return Eigen::Map<Vec<P>>(p + off_bd(), a_); }
@@ -56,15 +82,12 @@ class DeltaModel {
   // *hidden if given. One product for the pre-activations of both the block and the head.
   void values(const Scalar* theta, const Eigen::Ref<const Matrix>& x, Eigen::Ref<Matrix> out, Matrix* hidden = nullptr) {
     const Eigen::Index m = x.cols();
-    z_.resize(m, n_ + a_);
     if (use_kernels()) {
       columns_.resize(m);
       for (Eigen::Index c = 0; c < m; ++c) columns_[c] = x.data() + c * x.outerStride();
-      kernels::dot_products<Scalar>(d_, static_cast<int>(m), columns_.data(), n_ + a_, theta, d_, z_.data(), 1, m, true);
+      forward_products(theta, columns_.data(), static_cast<int>(m));
     } else {
-      zt_.resize(n_ + a_, m);
-      zt_.noalias() = fused(theta).transpose() * x;
-      z_ = zt_.transpose();
+      forward_products(theta, x);
     }
     forward_heads(theta);
     out = z_.rightCols(a_).transpose();
@@ -77,11 +100,22 @@ class DeltaModel {
   Scalar loss_and_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                            const Scalar* targets, Scalar* grad) {
     const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
-    // One product X G for the weights of F = [W_b; W_do]^T.
-    if (use_kernels())
+    // One product X G for the weights of F = [W_b; W_do]^T (a fan-in block: one per input range
+    // for W_b, one over every row for W_do).
+    if (use_kernels() && reads_all()) {
       kernels::outer_products<Scalar>(d_, b, x, n_ + a_, g_.data(), b, grad, d_);
-    else
+    } else if (use_kernels()) {
+      kernels::outer_products<Scalar>(in_.head, b, x, n_, g_.data(), b, grad, db_);
+      if (in_.recent > 0)
+        kernels::outer_products<Scalar>(in_.recent, b, shifted(x, b), n_, g_.data(), b, grad + in_.head, db_);
+      kernels::outer_products<Scalar>(d_, b, x, a_, g_.data() + Eigen::Index(n_) * b, b, grad + off_do(), d_);
+    } else if (reads_all()) {
       fused(grad).noalias() = x_ * g_;
+    } else {
+      block_weights_t(grad).topRows(in_.head).noalias() = x_.topRows(in_.head) * g_.leftCols(n_);
+      block_weights_t(grad).bottomRows(in_.recent).noalias() = x_.middleRows(in_.recent_first, in_.recent) * g_.leftCols(n_);
+      delta_old_t(grad).noalias() = x_ * g_.rightCols(a_);
+    }
     return loss;
   }
 
@@ -95,8 +129,18 @@ class DeltaModel {
     if constexpr (std::is_same_v<Scalar, float>) {
       const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
       const AdamStep step = adam.begin_step();
-      kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment_data(),
-                                   adam.second_moment_data(), d_);
+      float* const m = adam.first_moment_data();
+      float* const v = adam.second_moment_data();
+      if (reads_all()) {
+        kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, m, v, d_);
+      } else {  // a fan-in block: its two input ranges, then the head's rows, as loss_and_gradient
+        kernels::outer_products_adam(in_.head, b, x, n_, g_.data(), b, step, theta, m, v, db_);
+        if (in_.recent > 0)
+          kernels::outer_products_adam(in_.recent, b, shifted(x, b), n_, g_.data(), b, step, theta + in_.head,
+                                       m + in_.head, v + in_.head, db_);
+        const Eigen::Index o = off_do();
+        kernels::outer_products_adam(d_, b, x, a_, g_.data() + Eigen::Index(n_) * b, b, step, theta + o, m + o, v + o, d_);
+      }
       adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
       return loss;
     }
@@ -121,6 +165,7 @@ class DeltaModel {
   Eigen::Index rows_bf16() const { return (Eigen::Index(d_) + 31) / 32 * 32; }
   // F_bf16 <- bf16(F) (after theta was set other than by train_step_bf16).
   void round_weights(const Scalar* theta) {
+    if (!reads_all()) throw std::logic_error("bf16 products need a block that reads every feature (no --fan-in)");
     const Eigen::Index rows = rows_bf16();
     f_bf16_.assign(static_cast<std::size_t>(rows) * (n_ + a_), 0);
     for (int j = 0; j < n_ + a_; ++j) to_bf16(theta + Eigen::Index(j) * d_, f_bf16_.data() + j * rows, d_);
@@ -165,7 +210,8 @@ class DeltaModel {
  private:
   template <class P> using Mat = std::conditional_t<std::is_const_v<P>, const Matrix, Matrix>;
   template <class P> using Vec = std::conditional_t<std::is_const_v<P>, const Vector, Vector>;
-  Eigen::Index off_bb() const { return Eigen::Index(d_) * (n_ + a_); }
+  Eigen::Index off_do() const { return Eigen::Index(db_) * n_; }
+  Eigen::Index off_bb() const { return off_do() + Eigen::Index(d_) * a_; }
   Eigen::Index off_wdn() const { return off_bb() + n_; }
   Eigen::Index off_bd() const { return off_wdn() + Eigen::Index(a_) * n_; }
 
@@ -174,17 +220,51 @@ class DeltaModel {
   Scalar forward_and_head_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                                    const Scalar* targets, Scalar* grad) {
     // Forward: one product X^T F gives the block's pre-activations and W_do phi_{i-1}.
-    z_.resize(b, n_ + a_);
     if (use_kernels()) {
-      kernels::dot_products<Scalar>(d_, b, x, n_ + a_, theta, d_, z_.data(), 1, b, true);
+      forward_products(theta, x, b);
     } else {
       x_.resize(d_, b);
       for (int j = 0; j < b; ++j) x_.col(j) = Eigen::Map<const Vector>(x[j], d_);
-      zt_.resize(n_ + a_, b);
-      zt_.noalias() = fused(theta).transpose() * x_;
-      z_ = zt_.transpose();
+      forward_products(theta, x_);
     }
     return head_gradient(theta, b, actions, targets, grad);
+  }
+
+  // z_ (m x (n+A)) = X^T F by the kernels, on the columns x[0..m) in place (prefetching them).
+  void forward_products(const Scalar* theta, const Scalar* const* x, int m) {
+    z_.resize(m, n_ + a_);
+    if (reads_all()) {
+      kernels::dot_products<Scalar>(d_, m, x, n_ + a_, theta, d_, z_.data(), 1, m, true);
+      return;
+    }
+    // A fan-in block: its input rows, plus its recent rows (read at their offset), then the head.
+    kernels::dot_products<Scalar>(in_.head, m, x, n_, theta, db_, z_.data(), 1, m, true);
+    if (in_.recent > 0) {
+      recent_.resize(m, n_);
+      kernels::dot_products<Scalar>(in_.recent, m, shifted(x, m), n_, theta + in_.head, db_, recent_.data(), 1, m);
+      z_.leftCols(n_) += recent_;
+    }
+    kernels::dot_products<Scalar>(d_, m, x, a_, theta + off_do(), d_, z_.data() + Eigen::Index(n_) * m, 1, m, true);
+  }
+  // The same by Eigen's products, for the columns of a matrix (d x m).
+  void forward_products(const Scalar* theta, const Eigen::Ref<const Matrix>& x) {
+    zt_.resize(n_ + a_, x.cols());
+    if (reads_all()) {
+      zt_.noalias() = fused(theta).transpose() * x;
+    } else {
+      auto w = block_weights_t(theta);
+      zt_.topRows(n_).noalias() = w.topRows(in_.head).transpose() * x.topRows(in_.head);
+      zt_.topRows(n_).noalias() += w.bottomRows(in_.recent).transpose() * x.middleRows(in_.recent_first, in_.recent);
+      zt_.bottomRows(a_).noalias() = delta_old_t(theta).transpose() * x;
+    }
+    z_ = zt_.transpose();
+  }
+
+  // The columns x[0..m) moved to the block's recent rows.
+  const Scalar* const* shifted(const Scalar* const* x, int m) {
+    shifted_.resize(m);
+    for (int j = 0; j < m; ++j) shifted_[j] = x[j] + in_.recent_first;
+    return shifted_.data();
   }
 
   // From z_ = X^T F of a minibatch: the heads, the loss and its gradient down to g_.
@@ -237,8 +317,10 @@ class DeltaModel {
 
   int d_ = 0, n_ = 0, a_ = 0;
   Activation activation_ = Activation::tanh;
-  Matrix z_, zt_, g_, x_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
-  std::vector<const Scalar*> columns_;
+  BlockInputs in_;
+  int db_ = 0;  // rows the block reads
+  Matrix z_, zt_, g_, x_, recent_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
+  std::vector<const Scalar*> columns_, shifted_;
   std::vector<bf16> f_bf16_;  // F rounded to bf16 (--precision bf16)
 };
 

@@ -46,7 +46,7 @@ MicaRL::MicaRL(const std::string& env_id, const MicaRLSettings& settings, std::u
       init_rng_(rng_.split()),
       shuffle_rng_(rng_.split()),
       envs_(env_id, settings.envs, rng_),
-      network_(envs_.observation_size(), envs_.action_count(), settings.block_size, settings.activation),
+      network_(envs_.observation_size(), envs_.action_count(), settings.block_size, settings.activation, settings.fan_in),
       returns_(settings.envs),
       current_(settings.envs),
       pending_(settings.envs),
@@ -196,15 +196,18 @@ void MicaRL::set_iteration_data(const Eigen::Ref<const Eigen::MatrixXf>& states,
 
 void MicaRL::start_block() {
   // The trainable part reads the store's rows (the padding rows are zero and their weights stay
-  // zero: their gradient is zero).
-  model_ = DeltaModel<float>(static_cast<int>(store_.rows()), settings_.block_size, network_.action_count(),
-                             settings_.activation);
+  // zero: their gradient is zero). With a fan-in the block reads the input rows and those of the
+  // last fan_in hidden units only (the delta head still reads every row).
+  const int rows = static_cast<int>(store_.rows()), input = network_.input_size(), hidden = network_.hidden_units();
+  const int recent = network_.block_recent_units(network_.blocks());
+  const BlockInputs inputs = recent == hidden ? BlockInputs::all(rows) : BlockInputs{input, input + hidden - recent, recent};
+  model_ = DeltaModel<float>(rows, settings_.block_size, network_.action_count(), settings_.activation, inputs);
   theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
   grad_.setZero(theta_.size());
 }
 
 void MicaRL::add_block() {
-  const int d = network_.feature_size(), n = settings_.block_size;
+  const int d = network_.block_input_size(network_.blocks()), n = settings_.block_size;  // the features it reads
   start_block();
 
   // PyTorch's default for nn.Linear(d, n): weights and bias uniform in ±1/sqrt(fan_in).
@@ -219,9 +222,9 @@ void MicaRL::add_block() {
 
 void MicaRL::add_block(const Eigen::Ref<const Eigen::MatrixXf>& initial_weights_t,
                        const Eigen::Ref<const Eigen::VectorXf>& initial_bias) {
-  const int d = network_.feature_size(), n = settings_.block_size;
+  const int d = network_.block_input_size(network_.blocks()), n = settings_.block_size;
   if (initial_weights_t.rows() != d || initial_weights_t.cols() != n || initial_bias.size() != n)
-    throw std::invalid_argument("add_block: initial weights (feature_size x n) and bias (n)");
+    throw std::invalid_argument("add_block: initial weights (the features the block reads x n) and bias (n)");
   start_block();
   model_.block_weights_t(theta_.data()).topRows(d) = initial_weights_t;
   model_.block_bias(theta_.data()) = initial_bias;
@@ -235,9 +238,7 @@ void MicaRL::scale_block() {
   // paper/settings.md, section 2 (the authors' code): each unit's w is divided by 2 max_s |w . phi(s)| over this iteration's states and
   // its bias set to -mean_s(w . phi(s)): pre-activations start centered, within ±1. "This
   // iteration's states": every stored one, or (--scale-states s) the transitions' states s.
-  const Eigen::MatrixXf u = settings_.scale_over_s
-                                ? Eigen::MatrixXf(state_features()(Eigen::all, transitions_.state).transpose() * w)
-                                : Eigen::MatrixXf(state_features().transpose() * w);  // (states x n)
+  const Eigen::MatrixXf u = block_pre_activations(settings_.scale_over_s ? &transitions_.state : nullptr);
   for (int j = 0; j < n; ++j) {
     const float top = u.col(j).cwiseAbs().maxCoeff();
     const float scale = top > 0 ? 1.0f / (2.0f * top) : 1.0f;
@@ -245,6 +246,22 @@ void MicaRL::scale_block() {
     const double mean = u.col(j).cast<double>().mean() * scale;
     b[j] = static_cast<float>(-mean);
   }
+}
+
+Eigen::MatrixXf MicaRL::block_pre_activations(const std::vector<int>* states) const {
+  const DeltaModel<float>& model = model_;
+  const auto w = model.block_weights_t(theta_.data());
+  const auto x = state_features();
+  if (model.reads_all())
+    return states ? Eigen::MatrixXf(x(Eigen::all, *states).transpose() * w) : Eigen::MatrixXf(x.transpose() * w);
+  // A fan-in block: over its own inputs, the input rows and the recent units' rows.
+  const BlockInputs& in = model.block_inputs();
+  const auto product = [&](const auto& columns) {
+    Eigen::MatrixXf u = columns.topRows(in.head).transpose() * w.topRows(in.head);
+    u.noalias() += columns.middleRows(in.recent_first, in.recent).transpose() * w.bottomRows(in.recent);
+    return u;
+  };
+  return states ? product(x(Eigen::all, *states)) : product(x);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -316,7 +333,8 @@ double MicaRL::fit_delta() {
 void MicaRL::merge() {
   const int d = network_.feature_size(), n = model_.block_size(), actions = model_.actions();
   // The trained block joins the cascade, frozen from now on (without the store's padding rows).
-  network_.add_block(model_.block_weights_t(theta_.data()).topRows(d), model_.block_bias(theta_.data()));
+  const int reads = network_.block_input_size(network_.blocks());
+  network_.add_block(model_.block_weights_t(theta_.data()).topRows(reads), model_.block_bias(theta_.data()));
   // delta_i = W_delta phi_i(s) + b_delta with W_delta = [W_do, W_dn] over phi_i = [phi_{i-1}; h_i].
   Eigen::MatrixXf delta_weights(actions, d + n);
   delta_weights.leftCols(d) = model_.delta_old_t(theta_.data()).topRows(d).transpose();

@@ -47,6 +47,9 @@ struct MicaRLSettings {
   // false, every stored state of the iteration (s, the last s' of each copy and reset states);
   // true, the transitions' states s only (the authors' code).
   bool scale_over_s = false;
+  // --fan-in m: a new block reads the inputs and the m most recent hidden units only (the variant
+  // Sec. 4 announces, the authors' `nb_inputs` = d + m); kAllUnits, every unit (the paper's cascade).
+  int fan_in = CascadeQNetwork::kAllUnits;
   // Tests only (no option): Adam's 1 - beta rounded as torch.optim.Adam rounds it (AdamSettings).
   bool adam_one_minus_beta_in_double = false;
 };
@@ -161,6 +164,9 @@ class MicaRL {
   // add_block()'s parts: a fresh trainable part (zero), then the initial weights' scaling.
   void start_block();
   void scale_block();
+  // u = X^T W_b at the columns `states` of the store (all stored states when null): the new
+  // block's pre-activations before its bias, over the rows it reads (states x n).
+  Eigen::MatrixXf block_pre_activations(const std::vector<int>* states) const;
   // phi_{i-1} and the sum head of the states in columns [first, first+count), freshly observed.
   void complete_columns(int first, int count);
   // Room in the store for `columns` states (the sum head's columns follow it).

@@ -38,7 +38,29 @@ void add_micarl_options(po::options_description& o) {
       ("scale-states", po::value<std::string>()->default_value("all"),
        "all|s: the states whose pre-activations scale and centre a new unit: every state stored in the "
        "iteration (s, the last s' of each copy, reset states), or the transitions' states s only (the "
-       "authors' code)");
+       "authors' code)")
+      // No default_value: a run records fan-in in its settings only when it is given, so that every
+      // run of the paper's cascade keeps the settings record (and checkpoint) it had before the option.
+      ("fan-in", po::value<std::string>(),
+       "all|M (default all, the paper's cascade): a new block reads the inputs and the M most recent hidden "
+       "units only (the heads still read every feature), so that an iteration's cost grows linearly");
+}
+
+// --fan-in: "all" or a whole number of units (0: the inputs only).
+int parse_fan_in(const po::variables_map& vm) {
+  if (!vm.count("fan-in")) return CascadeQNetwork::kAllUnits;
+  const std::string text = vm["fan-in"].as<std::string>();
+  if (text == "all") return CascadeQNetwork::kAllUnits;
+  std::size_t used = 0;
+  long value = -1;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || value < 0 || value > 100000000)
+    throw ConfigError("--fan-in must be all or a whole number of hidden units from 0 (got '" + text + "')");
+  return static_cast<int>(value);
 }
 
 // Reads and checks the options (ConfigError on a bad value, before any work).
@@ -69,6 +91,9 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
   if (scale_states != "all" && scale_states != "s")
     throw ConfigError("--scale-states must be all or s (got '" + scale_states + "')");
   s.scale_over_s = scale_states == "s";
+  s.fan_in = parse_fan_in(vm);
+  if (s.bf16 && s.fan_in != CascadeQNetwork::kAllUnits)
+    throw ConfigError("--precision bf16 and --fan-in: the bf16 products are written for the full cascade only (use fp32)");
   try {
     s.activation = parse_activation(vm["activation"].as<std::string>());
   } catch (const std::invalid_argument& e) {
@@ -82,13 +107,19 @@ void run_micarl(const po::variables_map& vm, const RunSpec& spec) {
   check_micarl_limits(s, spec.env_id, std::max(spec.eval_episodes, spec.eval_end_episodes));  // before any work
   MicaRL agent(spec.env_id, s, spec.seed);  // an unknown environment fails here, before any file
   Rng eval_rng = agent.split_rng();          // evaluation's own stream: training does not depend on it
-  // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly.
-  const double obs = agent.network().input_size(), n = s.block_size;
+  // Iteration i trains a block reading obs + (i-1) n features: its cost grows about linearly
+  // (with a fan-in, the block's part stays flat and the delta head's, over every feature, grows).
+  const double obs = agent.network().input_size(), n = s.block_size, actions = agent.network().action_count();
+  const double fan_in = s.fan_in;
+  const auto weight = [=](long i) {
+    const double features = obs + n * static_cast<double>(i);
+    return fan_in < 0 ? features : obs + std::min(fan_in, n * static_cast<double>(i)) + features * actions / n;
+  };
   // The progress lines name the setting: two grid runs side by side differ only in n, eta or E.
   char setting[96];
   std::snprintf(setting, sizeof setting, " n%d eta%g E%d seed ", s.block_size, s.eta, s.epochs);
   RunLog log(spec.out, "micarl " + spec.env_id + setting + std::to_string(spec.seed), s.iterations, spec.quiet,
-             [=](long i) { return obs + n * static_cast<double>(i); });
+             weight);
   RunRows rows;
   rows.total_rows = s.iterations;  // one row per iteration of Alg. 1
   rows.train_row = [&](long i) {
@@ -130,7 +161,8 @@ Algorithm micarl_algorithm() {
           add_micarl_options, run_micarl, [](const po::variables_map& vm, const RunSpec& spec) {
             const MicaRLSettings s = micarl_settings(vm);
             check_micarl_limits(s, spec.env_id, std::max(spec.eval_episodes, spec.eval_end_episodes));  // as a run
-            return micarl_run_seconds(s, make_environment(spec.env_id)->observation_size());
+            const auto env = make_environment(spec.env_id);
+            return micarl_run_seconds(s, env->observation_size(), env->action_count());
           }};
 }
 

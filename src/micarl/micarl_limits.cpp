@@ -24,19 +24,40 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
   const double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
   const double heads = 2 * a * features;
   const double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
+  if (s.fan_in != CascadeQNetwork::kAllUnits) {
+    // --fan-in m: block k reads input + min(m, k n) features; the last block's weights too.
+    double frozen_fan = 0;
+    for (int k = 0; k < s.iterations; ++k) frozen_fan += n * (input_size + std::min<double>(s.fan_in, k * n));
+    const double reads = input_size + std::min<double>(s.fan_in, (blocks - 1) * n);
+    const double trainable_fan = 4 * (reads * n + rows * a + n + a * n + a);
+    const double per_state = 3 * a * columns + columns * n;
+    const double bf16_copies = 0;  // (bf16 is refused with a fan-in)
+    return 4 * (store + frozen_fan + heads + trainable_fan + per_state) + bf16_copies;
+  }
   const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
   // --precision bf16: the store's bf16 copy (rows padded to 32) and F's, at 2 bytes a value.
   const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + n + a)) : 0;
   return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
 }
 
-double micarl_run_seconds(const MicaRLSettings& s, int input_size) {
+double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) {
   constexpr double kSecondsPerMultiplyAdd = 4.418e-11, kSecondsPerTransition = 9.44e-6;
   const double n = s.block_size, epochs = s.epochs;
   const double acting_penalty = s.envs >= 16 ? 1 : 1 + 2 * (16.0 - s.envs) / 15;  // 3 with one copy
   double per_state = 0;  // multiply-adds per collected transition, over the whole run
-  for (int i = 1; i <= s.iterations; ++i)
-    per_state += epochs * (input_size + n * (i - 1)) * n + acting_penalty * n * n * i * static_cast<double>(i) / 2;
+  if (s.fan_in == CascadeQNetwork::kAllUnits) {
+    for (int i = 1; i <= s.iterations; ++i)
+      per_state += epochs * (input_size + n * (i - 1)) * n + acting_penalty * n * n * i * static_cast<double>(i) / 2;
+  } else {
+    // --fan-in m: the block reads input + min(m, n (i-1)) features, the delta head all of them;
+    // acting, each block its own inputs and the sum head every feature.
+    double acting = 0;  // multiply-adds of one state through the frozen blocks of iteration i
+    for (int i = 1; i <= s.iterations; ++i) {
+      const double features = input_size + n * (i - 1), reads = input_size + std::min<double>(s.fan_in, n * (i - 1));
+      acting += reads * n;
+      per_state += epochs * (reads * n + features * actions) + acting_penalty * (acting + features * actions);
+    }
+  }
   const double transitions = static_cast<double>(s.iterations) * s.samples;
   return s.samples * per_state * kSecondsPerMultiplyAdd + transitions * kSecondsPerTransition;
 }

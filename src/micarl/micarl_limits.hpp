@@ -25,7 +25,10 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
 // input + n (i - 1) features) and of acting (about n^2 i^2 / 2 per state through the frozen blocks,
 // three times dearer per state with one environment copy than with 16), plus a cost per
 // transition. Its two constants fit the measured CartPole n = 10 (31 s) and Acrobot n = 50 (547 s).
-double micarl_run_seconds(const MicaRLSettings& s, int input_size);
+// With --fan-in the same constants over the products a fan-in block makes (and the heads'
+// products over every feature, which then no longer vanish beside the blocks'): `actions` counts
+// there only.
+double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions = 3);
 
 // Bytes the evaluation episodes of one row hold at once (they run side by side): per episode an
 // environment copy, its observation and, through the cascade, its features, logits and actions.
