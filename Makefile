@@ -63,6 +63,7 @@ help:
 	@echo "make sweep         the grid of Sec. 4 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
+	@echo "make fan-in       the fixed fan-in cascade (--fan-in n and 4n) against the full one, each paper setting, 5 seeds"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
 	@echo "                   and the generated blocks of REPRODUCE.md"
 	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
@@ -243,6 +244,13 @@ ABLATION_CONFIGS := $(foreach a,$(ABLATIONS),$(subst :,-,$a) $(firstword $(subst
 ablations:
 	$(call planned,make ablations,$(call runs_of,$(ABLATION_CONFIGS)))
 	@$(MAKE) --no-print-directory $(call means_of,$(ABLATION_CONFIGS))
+
+# The fixed fan-in cascade against the full one (the registry's fan_in_ablations, CONFIG:SUFFIX):
+# only the variants train, the full cascade's side is the paper's configuration, stored.
+FAN_IN_CONFIGS := $(foreach a,$(fan_in_ablations),$(subst :,-,$a))
+.PHONY: fan-in
+fan-in:
+	$(call planned,make fan-in,$(call runs_of,$(FAN_IN_CONFIGS)))
 
 # The sweep (Sec. 4): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv over the registry's axes.
 # Each cell's settings and its twin (the paper's run of the same n and eta, below) are looked up

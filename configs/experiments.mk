@@ -61,3 +61,8 @@ ablations = micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.1
 authors_pair_env = MountainCar-v0
 authors_pair_n = 10
 authors_pair_eta = 1 5
+
+# The fixed fan-in cascade (Sec. 4's future work, `--fan-in`) against the paper's full cascade:
+# each environment's paper setting with a fan-in of one (n) and four (4n) previous blocks, five
+# seeds each (`make fan-in`; CONFIG:SUFFIX as for the ablations, with the runs' wall time beside).
+fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:fan200 micarl-CartPole-v1-n10-eta0.1:fan10 micarl-CartPole-v1-n10-eta0.1:fan40 micarl-Pendulum-v1-n50-eta0.1:fan50 micarl-Pendulum-v1-n50-eta0.1:fan200 micarl-MountainCar-v0-n50-eta0.1:fan50 micarl-MountainCar-v0-n50-eta0.1:fan200
