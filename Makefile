@@ -59,7 +59,8 @@ help:
 	@echo "make figures       every figure as PNG and PDF, drawn from what is stored (seconds, no training)"
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 3); also figure-4env (Fig. 4), figure-n (Fig. 5),"
 	@echo "                   figure-final (each seed's final reward, IQM and interval), figure-seeds (each seed's"
-	@echo "                   curve, FIGURE_SEEDS=10 for ten), figure-grid (the grid's heatmaps); BAND=ci shades the interval"
+	@echo "                   curve, FIGURE_SEEDS=10 for ten), figure-grid (the grid's heatmaps), figure-cost (seconds per"
+	@echo "                   iteration, full cascade against --fan-in); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 4 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
@@ -329,10 +330,11 @@ check-report: deps
 # BAND=ci shades the 95% t interval of the mean instead of the paper's +-1 std, into
 # figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
-FIGURES := zoom 4env n final seeds grid
+FIGURES := zoom 4env n final seeds grid cost
 FIGURE_CONFIGS_zoom := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_4env := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_n    := $(N_CONFIGS)
+FIGURE_CONFIGS_cost := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e)) $(FAN_IN_CONFIGS)
 # The registry's lists as gnuplot variables (words separated by spaces): envs, each one's best
 # setting (bests, and its n and eta: best_n, best_eta), the n of figure-n, the environments and y
 # ranges of figure-zoom, the grid's axes; seeds: how many seeds figure-seeds draws.
@@ -340,7 +342,8 @@ GNUPLOT_VARS = envs='$(ENVS)'; bests='$(foreach e,$(ENVS),$(BEST_$e))'; best_n='
   best_eta='$(foreach e,$(ENVS),$(best_eta.$e))'; figure_n='$(figure_n)'; zoom_envs='$(zoom_envs)'; \
   zoom_bests='$(foreach e,$(zoom_envs),$(BEST_$e))'; zoom_ylow='$(foreach e,$(zoom_envs),$(word 1,$(zoom_y.$e)))'; \
   zoom_yhigh='$(foreach e,$(zoom_envs),$(word 2,$(zoom_y.$e)))'; band='$(BAND)'; seeds=$(FIGURE_SEEDS); \
-  paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'
+  paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; \
+  fan_pairs='$(fan_in_ablations)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values

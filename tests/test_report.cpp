@@ -387,9 +387,44 @@ TEST_CASE("ablations: the table of results/claims.md's second part; an error wit
   const auto checks = evaluate_claims(in);
   const auto ablations = evaluate_ablations(in);
   const std::string table = render_block("ablations", {}, {checks, ablations, in});
-  CHECK(table.rfind("| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n| ", 0) == 0);
+  CHECK(table.rfind("| choice | configuration | final reward | final loss | final entropy | wall time per run | verdict |\n"
+                    "|---|---|---|---|---|---|---|\n| ", 0) == 0);
   CHECK(table.find("| micarl-CartPole-v1-n10-eta0.1 |") != std::string::npos);
   CHECK(table.find("| **not run** |\n") != std::string::npos);  // the variant is not stored
   CHECK(claims_markdown(checks, ablations).find(table) != std::string::npos);
   CHECK_THROWS_WITH_AS(rendered("ablations", {}), "ablations: no --ablation given to claims", std::invalid_argument);
+}
+
+TEST_CASE("ablations' wall time: each side's mean from the provenance, a ratio only between builds of one instruction set") {
+  const std::string root = "build/test_report_fan", base = "micarl-CartPole-v1-n10-eta0.1", variant = base + "-fan10";
+  fs::remove_all(root);
+  const auto provenance = [&](const std::string& config, int seed, const std::string& isa, double wall) {
+    std::ofstream(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance")
+        << "isa = x86-64+" << isa << "\nwall_seconds = " << wall << "\n";
+  };
+  for (int seed = 1; seed <= 5; ++seed) {
+    write_run_in(root, base, seed, 400 + seed);
+    write_run_in(root, variant, seed, 390 + seed);
+    provenance(base, seed, "fma+avx2+avx512f+avx512bw", 120);
+    provenance(variant, seed, "fma+avx2", 27 + seed);  // mean 30 s
+  }
+  ClaimInputs in = inputs();
+  in.results_dir = root;
+  in.ablations = {base + ":fan10", base + ":E65"};
+  const auto checks = evaluate_claims(in);
+  auto ablations = evaluate_ablations(in);
+  REQUIRE(ablations.size() == 2);
+  CHECK(ablations[0].choice == "`--fan-in 10` (a new block reads the inputs and the last 10 units) against the full cascade");
+  CHECK(ablations[0].wall_time == "0.5 vs 2.0 min (AVX2 against AVX-512 builds: not like for like)");
+  CHECK(ablations[1].wall_time == "–");  // E65 not stored
+  // `ablations fan`: only the fan-in pairs.
+  const std::string fan = render_block("ablations", {"fan"}, {checks, ablations, in});
+  CHECK(fan.find("--fan-in 10") != std::string::npos);
+  CHECK(fan.find("E = 65") == std::string::npos);
+  CHECK_THROWS_AS(render_block("ablations", {"zzz"}, {checks, ablations, in}), std::invalid_argument);
+  // Both sides on one instruction set: their ratio.
+  for (int seed = 1; seed <= 5; ++seed) provenance(base, seed, "fma+avx2", 66);
+  ablations = evaluate_ablations(in);
+  CHECK(ablations[0].wall_time == "0.5 vs 1.1 min: 0.45 times");
+  fs::remove_all(root);
 }

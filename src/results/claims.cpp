@@ -21,6 +21,7 @@
 #include "common/input_checks.hpp"
 #include "results/latex.hpp"
 #include "io/output_file.hpp"
+#include "io/provenance.hpp"
 #include "results/report.hpp"
 #include "results/results_table.hpp"
 #include "results/seed_statistics.hpp"
@@ -1237,6 +1238,7 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
   in.paper_epochs = std::stoi(registry.word("paper_e"));
   in.ablations = registry.words("ablations");
   for (const auto& config : registry.words("precision_configs")) in.ablations.push_back(config + ":bf16");
+  for (const auto& pair : registry.words("fan_in_ablations")) in.ablations.push_back(pair);
 }
 
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs) {
@@ -1251,7 +1253,57 @@ std::string choice_words(const std::string& suffix) {
   if (suffix == "scale-s") return "`--scale-states s` (new units scaled over the transitions' states s, as the authors) against all stored states";
   if (suffix == "E65") return "E = 65 (the authors' code) against E = 64 (the paper)";
   if (suffix == "bf16") return "`--precision bf16` against fp32";
+  if (std::regex_match(suffix, std::regex("fan[0-9]+")))
+    return "`--fan-in " + suffix.substr(3) + "` (a new block reads the inputs and the last " + suffix.substr(3) +
+           " units) against the full cascade";
   return suffix;
+}
+
+// The instruction set of a run's build, in a word (its provenance's isa).
+std::string isa_word(const std::string& isa) {
+  if (isa.find("avx512f") != std::string::npos) return "AVX-512";
+  if (isa.find("avx2") != std::string::npos) return "AVX2";
+  return "portable";
+}
+
+// Each side's mean wall time per run (from the runs' provenance; a grid copy has none), and the
+// variant's over the default's when both sides' runs were built for one instruction set: across
+// two machines the times are not like for like (`make bench`'s cost part times one iteration of
+// both on one machine).
+std::string wall_time_cell(const std::string& results_dir, const std::string& base, const std::string& variant,
+                           const std::vector<int>& seeds) {
+  struct Side { std::vector<double> seconds; std::set<std::string> isas; };
+  const auto side = [&](const std::string& config) {
+    Side s;
+    for (int seed : seeds) {
+      const std::string path = results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".provenance";
+      if (!std::ifstream(path)) continue;
+      const auto provenance = read_provenance(path);
+      if (provenance.count("copied_from")) continue;
+      if (const auto wall = wall_seconds(provenance, path)) {
+        s.seconds.push_back(*wall);
+        const auto isa = provenance.find("isa");
+        s.isas.insert(isa_word(isa == provenance.end() ? "" : isa->second));
+      }
+    }
+    return s;
+  };
+  const Side v = side(variant), b = side(base);
+  if (v.seconds.empty() || b.seconds.empty()) return "no timed run";
+  const double mv = mean_of(v.seconds), mb = mean_of(b.seconds);
+  char text[200];
+  std::snprintf(text, sizeof text, "%.1f vs %.1f min", mv / 60, mb / 60);
+  std::string cell = text;
+  if (v.isas.size() == 1 && v.isas == b.isas) {
+    std::snprintf(text, sizeof text, ": %.2f times", mv / mb);
+    return cell + text;
+  }
+  const auto names = [](const std::set<std::string>& isas) {
+    std::string out;
+    for (const auto& w : isas) out += (out.empty() ? "" : "+") + w;
+    return out;
+  };
+  return cell + " (" + names(v.isas) + " against " + names(b.isas) + " builds: not like for like)";
 }
 
 }  // namespace
@@ -1269,6 +1321,7 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
     if (base.size() < 2 || variant.size() < 2) {
       c.verdict = kNotRun;
       c.metrics.assign(3, "missing: " + (base.complete() ? variant.missing : base.missing));
+      c.wall_time = "–";
       out.push_back(c);
       continue;
     }
@@ -1282,6 +1335,7 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
                           fmt(cmp.difference_interval) + ", P(variant > default) " + fmt(cmp.improvement) +
                           (shown ? " (**differs**)" : ""));
     }
+    c.wall_time = wall_time_cell(in.results_dir, c.baseline, c.variant, in.seeds);
     const int fewest = std::min(base.size(), variant.size());
     c.verdict = differs ? "makes a difference" : "makes no difference at " + std::to_string(fewest) + " seeds";
     if (!base.complete() || !variant.complete())
@@ -1397,10 +1451,11 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::ve
 }
 
 std::string ablations_markdown(const std::vector<AblationCheck>& ablations) {
-  std::string md = "| choice | configuration | final reward | final loss | final entropy | verdict |\n|---|---|---|---|---|---|\n";
+  std::string md = "| choice | configuration | final reward | final loss | final entropy | wall time per run | verdict |\n"
+                   "|---|---|---|---|---|---|---|\n";
   for (const auto& a : ablations)
     md += "| " + a.choice + " | " + a.baseline + " | " + a.metrics[0] + " | " + a.metrics[1] + " | " + a.metrics[2] +
-          " | **" + a.verdict + "** |\n";
+          " | " + a.wall_time + " | **" + a.verdict + "** |\n";
   return md;
 }
 
@@ -1419,12 +1474,12 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
         << " \\\\\n";
   tex << "\\bottomrule\n\\end{longtable}}\n"
       << "\\newcommand{\\ablationtable}{%\n"
-      << "\\begin{longtable}{@{}p{0.17\\linewidth}p{0.16\\linewidth}p{0.17\\linewidth}p{0.17\\linewidth}p{0.17\\linewidth}p{0.1\\linewidth}@{}}\n"
-      << "\\toprule choice & configuration & final reward & final loss & final entropy & verdict \\\\ \\midrule\\endhead\n";
+      << "\\begin{longtable}{@{}p{0.14\\linewidth}p{0.13\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.1\\linewidth}p{0.08\\linewidth}@{}}\n"
+      << "\\toprule choice & configuration & final reward & final loss & final entropy & wall time per run & verdict \\\\ \\midrule\\endhead\n";
   for (const auto& a : ablations)
     tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << latex_text(a.metrics[0]) << " & "
-        << latex_text(a.metrics[1]) << " & " << latex_text(a.metrics[2]) << " & \\textbf{" << latex_text(a.verdict)
-        << "} \\\\\n";
+        << latex_text(a.metrics[1]) << " & " << latex_text(a.metrics[2]) << " & " << latex_text(a.wall_time)
+        << " & \\textbf{" << latex_text(a.verdict) << "} \\\\\n";
   tex << "\\bottomrule\n\\end{longtable}}\n";
   return tex.str();
 }

@@ -42,6 +42,7 @@ struct AblationCheck {
   std::string baseline;  // configuration with the package's default
   std::string variant;   // the same with the authors' choice
   std::vector<std::string> metrics;  // one cell per metric: difference, interval, P(variant > default)
+  std::string wall_time;  // each side's mean wall time per run, and their ratio where like for like
   std::string verdict;   // "makes a difference", "makes no difference at 5 seeds", "not run"
 };
 

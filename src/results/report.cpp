@@ -226,18 +226,6 @@ std::map<std::string, std::string> grid_classes(const ClaimInputs& in) {
   return classes;
 }
 
-// The wall_seconds of a provenance file read from PATH, or nothing when it gives none.
-std::optional<double> wall_seconds(const std::map<std::string, std::string>& provenance, const std::string& path) {
-  const auto wall = provenance.find("wall_seconds");
-  if (wall == provenance.end()) return std::nullopt;
-  const std::string& text = wall->second;
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(x) || x < 0)
-    throw ResultsFileError(path + ": wall_seconds '" + text + "' is not a number of seconds");
-  return x;
-}
-
 // "median (min–max)" and the total of some wall times, "–" for none.
 std::vector<std::string> time_cells(std::vector<double> seconds) {
   if (seconds.empty()) return {kMissing, kMissing};
@@ -311,10 +299,22 @@ std::string cost_block(const Args& args, const ReportSources& s) {
 }
 
 // ablations: the package's own choices against the authors', the table of results/claims.md.
+// With arguments, only the pairs whose variant's suffix begins with one of them (`ablations fan`:
+// the fan-in comparisons).
 std::string ablations_block(const Args& args, const ReportSources& s) {
-  takes_no_arguments("ablations", args);
   if (s.ablations.empty()) throw std::invalid_argument("ablations: no --ablation given to claims");
-  return ablations_markdown(s.ablations);
+  if (args.empty()) return ablations_markdown(s.ablations);
+  std::vector<AblationCheck> chosen;
+  for (const auto& a : s.ablations) {
+    const std::string suffix = a.variant.substr(a.baseline.size() + 1);
+    for (const auto& prefix : args)
+      if (suffix.rfind(prefix, 0) == 0) {
+        chosen.push_back(a);
+        break;
+      }
+  }
+  if (chosen.empty()) throw std::invalid_argument("ablations " + joined(args, " ") + ": no ablation's suffix begins so");
+  return ablations_markdown(chosen);
 }
 
 // anchors: the authors' own numbers beside ours. Their code run on this machine (CartPole-v1,

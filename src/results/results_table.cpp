@@ -283,4 +283,16 @@ std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configura
   return found;
 }
 
+std::optional<double> wall_seconds(const std::map<std::string, std::string>& provenance, const std::string& path) {
+  const auto wall = provenance.find("wall_seconds");
+  if (wall == provenance.end()) return std::nullopt;
+  const std::string& text = wall->second;
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(x) || x < 0)
+    throw ResultsFileError(path + ": wall_seconds '" + text + "' is not a number of seconds");
+  return x;
+}
+
+
 }  // namespace micarl

@@ -2,6 +2,7 @@
 // the baselines'), and the mean and standard deviation over seeds that the figures draw.
 #pragma once
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -13,6 +14,10 @@ namespace micarl {
 struct ResultsFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The wall_seconds of a provenance file (its key = value lines, io/provenance.hpp) read from PATH,
+// or nothing when it gives none; ResultsFileError when it is not a number of seconds.
+std::optional<double> wall_seconds(const std::map<std::string, std::string>& provenance, const std::string& path);
 
 // One results file: its column names and a row of numbers per line (NaN where "nan").
 struct ResultsTable {
