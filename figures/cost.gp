@@ -22,7 +22,7 @@ fan_of(pair) = pair[strstrt(pair, ":") + 1:]
 config_of(pair) = pair[1:strstrt(pair, ":") - 1]
 colors = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e"
 do for [e = 1:words(envs)] {
-  best = word(bests, e)
+  best = "micarl-".word(envs, e)."-".word(bests, e)
   set title best
   variants = ""
   do for [p = 1:words(fan_pairs)] {
