@@ -66,3 +66,6 @@ authors_pair_eta = 1 5
 # each environment's paper setting with a fan-in of one (n) and four (4n) previous blocks, five
 # seeds each (`make fan-in`; CONFIG:SUFFIX as for the ablations, with the runs' wall time beside).
 fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:fan200 micarl-CartPole-v1-n10-eta0.1:fan10 micarl-CartPole-v1-n10-eta0.1:fan40 micarl-Pendulum-v1-n50-eta0.1:fan50 micarl-Pendulum-v1-n50-eta0.1:fan200 micarl-MountainCar-v0-n50-eta0.1:fan50 micarl-MountainCar-v0-n50-eta0.1:fan200
+# The longer runs (3M steps, 300 iterations, five seeds) use each environment's better fan-in of
+# those comparisons, by a rule fixed before their runs: the fan-in of n (the cheaper) unless its
+# comparison with the full cascade makes a difference and that of 4n does not; then 4n.
