@@ -153,11 +153,13 @@ void cartpole_iterations() {
 // Seconds of one iterate() (collection, block, 64 epochs, merge; no evaluation) for Acrobot, n = 50,
 // at iterations 50, 100, 200 and 300 (a network of i - 1 random frozen blocks), for the paper's
 // cascade and for --fan-in 50; and each one's log-log slope over the four (least squares): about 2
-// when acting's quadratic cost dominates, at most 1 when the cost per iteration grows linearly.
+// when acting's quadratic cost dominates, at most 1 when the cost per iteration grows linearly;
+// and from each fit a whole run (1M steps full, 3M steps with the fan-in) and their ratio.
 }  // namespace
 
 void cost() {
   const int iterations[] = {50, 100, 200, 300};
+  double full_run = 0, fan_run = 0;  // seconds of a whole run, from each fit
   for (int fan_in : {CascadeQNetwork::kAllUnits, 50}) {
     const std::string name = fan_in == CascadeQNetwork::kAllUnits ? "full" : "fan_in_" + std::to_string(fan_in);
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -178,8 +180,17 @@ void cost() {
       sx += x, sy += y, sxx += x * x, sxy += x * y;
     }
     const double k = std::size(iterations);
-    report(("micarl_acrobot_n50_" + name + "_slope").c_str(), (k * sxy - sx * sy) / (k * sxx - sx * sx), "x");
+    const double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx), intercept = (sy - slope * sx) / k;
+    report(("micarl_acrobot_n50_" + name + "_slope").c_str(), slope, "x");
+    // A whole run from the fit seconds(i) = exp(intercept) i^slope: the paper's 100 iterations (1M
+    // steps) for the full cascade, 300 (3M steps) for the fan-in; the same machine, the same run.
+    const int run_iterations = fan_in == CascadeQNetwork::kAllUnits ? 100 : 300;
+    double run = 0;
+    for (int i = 1; i <= run_iterations; ++i) run += std::exp(intercept) * std::pow(double(i), slope);
+    report(("micarl_acrobot_n50_" + name + "_run_" + std::to_string(run_iterations) + "_fit").c_str(), run / 60, "min");
+    (fan_in == CascadeQNetwork::kAllUnits ? full_run : fan_run) = run;
   }
+  report("micarl_acrobot_n50_fan_in_50_3M_over_full_1M", fan_run / full_run, "x");
 }
 
 void micarl() {
