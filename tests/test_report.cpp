@@ -293,7 +293,7 @@ TEST_CASE("claims --latex: the article's tables, the report's cost, anchors and 
   REQUIRE(micarl::testing::run_shell("build/micarl claims --results " + results + " " + kBest + " --latex " + tex +
                                      " >/dev/null 2>" + dir + "/err") == 0);
   const std::string written = micarl::testing::read_text(tex);
-  for (const char* table : {"claimtable", "ablationtable", "costtable", "anchortable", "sweeptable"}) {
+  for (const char* table : {"claimtable", "ablationtable", "fanintable", "costtable", "anchortable", "sweeptable"}) {
     CAPTURE(table);
     CHECK(written.find("\\newcommand{\\" + std::string(table) + "}") != std::string::npos);
   }
