@@ -82,7 +82,7 @@ class DeltaModel {
   // *hidden if given. One product for the pre-activations of both the block and the head.
   void values(const Scalar* theta, const Eigen::Ref<const Matrix>& x, Eigen::Ref<Matrix> out, Matrix* hidden = nullptr) {
     const Eigen::Index m = x.cols();
-    if (use_kernels()) {
+    if (in_place()) {
       columns_.resize(m);
       for (Eigen::Index c = 0; c < m; ++c) columns_[c] = x.data() + c * x.outerStride();
       forward_products(theta, columns_.data(), static_cast<int>(m));
@@ -104,7 +104,7 @@ class DeltaModel {
     // for W_b, one over every row for W_do).
     if (use_kernels() && reads_all()) {
       kernels::outer_products<Scalar>(d_, b, x, n_ + a_, g_.data(), b, grad, d_);
-    } else if (use_kernels()) {
+    } else if (in_place()) {
       kernels::outer_products<Scalar>(in_.head, b, x, n_, g_.data(), b, grad, db_);
       if (in_.recent > 0)
         kernels::outer_products<Scalar>(in_.recent, b, shifted(x, b), n_, g_.data(), b, grad + in_.head, db_);
@@ -206,6 +206,10 @@ class DeltaModel {
   static constexpr int kNarrow = 24;
   bool narrow() const { return n_ + a_ < kNarrow; }
   bool use_kernels() const { return narrow() || (std::is_same_v<Scalar, float> && kernels::kHandKernels); }
+  // The kernels read the states' columns in place: the full cascade where use_kernels() says so;
+  // a fan-in block always (its delta head's product has only A columns, each the length of the
+  // whole store, which Eigen's general product would first gather and pack).
+  bool in_place() const { return use_kernels() || !reads_all(); }
 
  private:
   template <class P> using Mat = std::conditional_t<std::is_const_v<P>, const Matrix, Matrix>;
@@ -220,7 +224,7 @@ class DeltaModel {
   Scalar forward_and_head_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                                    const Scalar* targets, Scalar* grad) {
     // Forward: one product X^T F gives the block's pre-activations and W_do phi_{i-1}.
-    if (use_kernels()) {
+    if (in_place()) {
       forward_products(theta, x, b);
     } else {
       x_.resize(d_, b);
