@@ -430,7 +430,7 @@ print-train-args:
 .PHONY: print-registry
 print-registry:
 	@$(foreach v,ENVS SEEDS MORE_SEEDS FIGURE_SEEDS SWEEP_N SWEEP_ETA SWEEP_E $(ENVS:%=BEST_%) MAIN_CONFIGS N_CONFIGS,echo '$v = $($v)';)
-	@echo 'compared = $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16)'
+	@echo 'compared = $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) $(fan_in_ablations)'
 
 # ---------------------------------------------------------------------------------------------
 # Past one machine (REPRODUCE.md, "Running on a cluster"): the same runs by Slurm or by GNU parallel

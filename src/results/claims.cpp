@@ -1482,10 +1482,13 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
         << "\\begin{longtable}{@{}p{0.14\\linewidth}p{0.13\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.1\\linewidth}p{0.08\\linewidth}@{}}\n"
         << "\\toprule choice & configuration & final reward & final loss & final entropy & wall time per run & verdict \\\\ \\midrule\\endhead\n";
     for (const auto& a : ablations)
-      if (is_fan_in(a) == fan_in)
-        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << latex_text(a.metrics[0]) << " & "
-            << latex_text(a.metrics[1]) << " & " << latex_text(a.metrics[2]) << " & " << latex_text(a.wall_time)
+      if (is_fan_in(a) == fan_in) {
+        // A pair not run: its cells say which runs are missing (results/claims.md has the paths).
+        const auto cell = [&](const std::string& text) { return a.verdict == kNotRun ? std::string("–") : latex_text(text); };
+        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << cell(a.metrics[0]) << " & "
+            << cell(a.metrics[1]) << " & " << cell(a.metrics[2]) << " & " << cell(a.wall_time)
             << " & \\textbf{" << latex_text(a.verdict) << "} \\\\\n";
+      }
     tex << "\\bottomrule\n\\end{longtable}}\n";
   }
   return tex.str();
