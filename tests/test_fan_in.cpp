@@ -173,31 +173,6 @@ TEST_CASE("fan-in block: forward pass is the explicit formula, gradient matches 
   CHECK_THROWS_AS(DeltaModel<float>(10, 3, 2, Activation::tanh, BlockInputs{4, 8, 5}), std::invalid_argument);  // past the rows
 }
 
-TEST_CASE("fan-in block: train_step (the fused kernels where the build has them) equals the gradient then Adam, bit for bit") {
-  Rng rng(44);
-  for (int n : {3, 10, 50}) {
-    CAPTURE(n);
-    const int d = 96, actions = 3, batch = 24;
-    DeltaModel<float> model(d, n, actions, Activation::tanh, BlockInputs{6, 40, 33});
-    Eigen::VectorXf theta = random_matrix(static_cast<int>(model.parameter_count()), 1, rng, 0.1), theta_plain = theta;
-    Eigen::VectorXf grad(theta.size()), grad_plain(theta.size());
-    const Eigen::MatrixXf x = random_matrix(d, batch, rng);
-    std::vector<const float*> px(batch);
-    for (int j = 0; j < batch; ++j) px[j] = x.col(j).data();
-    std::vector<int> a(batch);
-    Eigen::VectorXf t(batch);
-    for (int j = 0; j < batch; ++j) a[j] = rng.uniform_int(actions), t[j] = static_cast<float>(rng.uniform(-1, 1));
-    Adam adam(theta.size()), adam_plain(theta.size());
-    for (int step = 0; step < 3; ++step) {
-      const float loss = model.train_step(theta.data(), px.data(), batch, a.data(), t.data(), grad.data(), adam);
-      const float loss_plain = model.loss_and_gradient(theta_plain.data(), px.data(), batch, a.data(), t.data(), grad_plain.data());
-      adam_plain.step(theta_plain, grad_plain);
-      CHECK(loss == loss_plain);
-    }
-    CHECK((theta.array() == theta_plain.array()).all());
-  }
-}
-
 TEST_CASE("a fan-in at least the number of hidden units is the full cascade, bit for bit") {
   // 5 iterations of n = 3: 12 hidden units before the last block. Fan-in 12 and 1000 read every
   // unit at every block; each agent must give the same rows and the same weights as the default.

@@ -117,10 +117,13 @@ TEST_CASE("outer_products_adam is the gradient then Adam's step, bit for bit, ov
 
 TEST_CASE("DeltaModel::train_step equals loss_and_gradient then Adam::step, bit for bit") {
   Rng rng(104);
+  // The full cascade's block, and a fan-in block (--fan-in: two input ranges, tests/test_fan_in.cpp).
+  for (const BlockInputs inputs : {BlockInputs::all(96), BlockInputs{6, 40, 33}})
   for (int n : {3, 10, 50}) {
     CAPTURE(n);
+    CAPTURE(inputs.size());
     const int d = 96, actions = 3, batch = 24;
-    DeltaModel<float> model(d, n, actions, Activation::tanh);
+    DeltaModel<float> model(d, n, actions, Activation::tanh, inputs);
     Eigen::VectorXf theta = random_matrix(model.parameter_count(), 1, rng) * 0.1f, theta_plain = theta;
     Eigen::VectorXf grad(theta.size()), grad_plain(theta.size());
     const Eigen::MatrixXf x = random_matrix(d, batch, rng);

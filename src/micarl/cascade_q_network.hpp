@@ -49,7 +49,8 @@ class CascadeQNetwork {
   // block reads every earlier unit.
   int block_input_size(int k) const { return input_size_ + block_recent_units(k); }
   int block_recent_first(int k) const { return input_size_ + k * block_size_ - block_recent_units(k); }
-  // The frozen blocks' weights and biases: what acting multiplies per state (the memory guard's count).
+  // The frozen blocks' weights and biases: what acting multiplies per state (the tests check it
+  // against the sizes a fan-in gives; micarl_limits.cpp counts the same from the settings).
   double frozen_parameters() const;
 
   // Frozen block k (0-based): weights stored transposed, (block_input_size(k) x n), one column per
@@ -101,8 +102,8 @@ class CascadeQNetwork {
   static void activate(Activation a, Eigen::Ref<Eigen::MatrixXf> u);
 
  private:
-  // Block k's pre-activations (m x n, states on the rows) from the two input ranges of `features`
-  // (fan-in blocks only: the Eigen products of the portable build).
+  // Block k's pre-activations (m x n, states on the rows) by Eigen's products (the portable
+  // build's many-state path): over rows [0, d), or a fan-in block's two input ranges.
   void block_products(int k, const Eigen::Ref<const Eigen::MatrixXf>& features, Eigen::MatrixXf& out) const;
 
   int input_size_, action_count_, block_size_;

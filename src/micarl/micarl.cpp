@@ -198,9 +198,11 @@ void MicaRL::start_block() {
   // The trainable part reads the store's rows (the padding rows are zero and their weights stay
   // zero: their gradient is zero). With a fan-in the block reads the input rows and those of the
   // last fan_in hidden units only (the delta head still reads every row).
-  const int rows = static_cast<int>(store_.rows()), input = network_.input_size(), hidden = network_.hidden_units();
-  const int recent = network_.block_recent_units(network_.blocks());
-  const BlockInputs inputs = recent == hidden ? BlockInputs::all(rows) : BlockInputs{input, input + hidden - recent, recent};
+  const int rows = static_cast<int>(store_.rows()), k = network_.blocks();
+  const int recent = network_.block_recent_units(k);
+  const BlockInputs inputs = recent == network_.hidden_units()
+                                 ? BlockInputs::all(rows)
+                                 : BlockInputs{network_.input_size(), network_.block_recent_first(k), recent};
   model_ = DeltaModel<float>(rows, settings_.block_size, network_.action_count(), settings_.activation, inputs);
   theta_.setZero(model_.parameter_count());  // the delta head starts at zero: delta^0 = 0
   grad_.setZero(theta_.size());

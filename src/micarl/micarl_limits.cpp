@@ -21,18 +21,15 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
   const double rows = std::ceil(features / 16) * 16;
   const double columns = static_cast<double>(s.samples) + s.envs + std::max(64, s.samples / 8);
   const double store = rows * columns;
-  const double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
+  double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
   const double heads = 2 * a * features;
-  const double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
+  double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
   if (s.fan_in != CascadeQNetwork::kAllUnits) {
     // --fan-in m: block k reads input + min(m, k n) features; the last block's weights too.
-    double frozen_fan = 0;
-    for (int k = 0; k < s.iterations; ++k) frozen_fan += n * (input_size + std::min<double>(s.fan_in, k * n));
+    frozen = 0;
+    for (int k = 0; k < s.iterations; ++k) frozen += n * (input_size + std::min<double>(s.fan_in, k * n));
     const double reads = input_size + std::min<double>(s.fan_in, (blocks - 1) * n);
-    const double trainable_fan = 4 * (reads * n + rows * a + n + a * n + a);
-    const double per_state = 3 * a * columns + columns * n;
-    const double bf16_copies = 0;  // (bf16 is refused with a fan-in)
-    return 4 * (store + frozen_fan + heads + trainable_fan + per_state) + bf16_copies;
+    trainable = 4 * (reads * n + rows * a + n + a * n + a);
   }
   const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
   // --precision bf16: the store's bf16 copy (rows padded to 32) and F's, at 2 bytes a value.
