@@ -137,11 +137,15 @@ test: deps
 	       END { printf "tests: %d passed, %d failed\n", p, f }' $(BUILD)/tests.log; exit $$status
 
 # The portable kernels (as on a machine without AVX-512), tested in-process: the kernels, MicaRL's
-# mathematics and the optimizers (the command-line tests exercise build/micarl, not this build).
+# mathematics and the optimizers (the command-line tests exercise build/micarl, not this build), so
+# build-portable/ builds only these tests (PORTABLE_TESTS) with the trainer's sources.
+PORTABLE_TESTS := kernels kernels_bf16 micarl fan_in optimizers
+PORTABLE_TEST_OBJ := $(patsubst %,$(BUILD)/obj/tests/test_%.o,main $(PORTABLE_TESTS))
+$(BUILD)/tests-portable: $(PORTABLE_TEST_OBJ) $(LIB_OBJ)
+	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 test-portable: deps
-	@$(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests
-	@set -o pipefail; build-portable/tests -sf='*test_kernels*,*test_micarl.cpp,*test_fan_in*,*test_optimizers*' \
-	  | tee build-portable/tests.log; status=$$?; \
+	@$(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests-portable
+	@set -o pipefail; build-portable/tests-portable | tee build-portable/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
 	       END { printf "portable kernels: %d passed, %d failed\n", p, f }' build-portable/tests.log; exit $$status
 

@@ -73,14 +73,22 @@ TEST_CASE("check-results names the first row that differs, exits 1, and skips an
   fs::remove_all("build/test_check_results");
 }
 
+// A whole A2C CartPole run of 5 rows (tests/data/short-configs, where check_results.sh finds its
+// configuration too): the provenance and remake checks run it again and again.
+const std::string kShortConfigs = "tests/data/short-configs";
+void make_short_a2c_run(const std::string& path) {
+  REQUIRE(run_shell("build/micarl train --config " + kShortConfigs + "/a2c-CartPole-v1.ini --seed 1 --quiet --out " + path +
+                    " 2>/dev/null") == 0);
+}
+
 TEST_CASE("make provenance's check writes a provenance file only for a run that comes back the same") {
   const std::string dir = "build/test_write_provenance/runs/a2c-CartPole-v1";
   const std::string stored = "build/test_write_provenance/source";  // a whole run by this binary
   fs::remove_all("build/test_write_provenance");
   fs::create_directories(dir);
-  make_a2c_run(stored + ".csv");
+  make_short_a2c_run(stored + ".csv");
   fs::copy_file(stored + ".csv", dir + "/seed1.csv");
-  const std::string check = "tests/check_results.sh build/micarl --write-provenance " + dir + "/seed1.csv >build/test_write_provenance/out 2>&1";
+  const std::string check = "CONFIG_DIR=" + kShortConfigs + " tests/check_results.sh build/micarl --write-provenance " + dir + "/seed1.csv >build/test_write_provenance/out 2>&1";
   CHECK(run_shell(check) == 0);
   CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: same") != std::string::npos);
   const std::string written = read_text(dir + "/seed1.provenance");
@@ -113,7 +121,7 @@ TEST_CASE("make provenance's check writes a provenance file only for a run that 
   text[text.find(',', last_row) + 1] = text[text.find(',', last_row) + 1] == '9' ? '8' : '9';  // its steps column
   { std::ofstream(dir + "/seed1.csv") << text; }
   CHECK(run_shell(check) != 0);
-  CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: differs from row 100") != std::string::npos);
+  CHECK(read_text("build/test_write_provenance/out").find(dir + "/seed1.csv: differs from row 5") != std::string::npos);
   CHECK(!fs::exists(dir + "/seed1.provenance"));
   fs::remove_all("build/test_write_provenance");
 }
@@ -124,7 +132,7 @@ TEST_CASE("--remake: a run stored before eval_end gets it only when every column
   fs::remove_all(root);
   fs::remove_all("build/remake/" + root);
   fs::create_directories(dir);
-  make_a2c_run(root + "/source.csv");
+  make_short_a2c_run(root + "/source.csv");
   // A run as stored before the column existed: the same run without its last column.
   auto without_eval_end = [](const std::string& text) {
     std::string out;
@@ -143,7 +151,7 @@ TEST_CASE("--remake: a run stored before eval_end gets it only when every column
       line_set(line_set(read_text(root + "/source.provenance"), "source_commit", "0123456789abcdef"), "wall_seconds", "6.5");
   { std::ofstream(dir + "/seed1.csv") << old_run; }
   { std::ofstream(dir + "/seed1.provenance") << old_provenance; }
-  const std::string remake = "tests/check_results.sh build/micarl --remake " + dir + "/seed1.csv >" + root + "/out 2>" + root + "/err";
+  const std::string remake = "CONFIG_DIR=" + kShortConfigs + " tests/check_results.sh build/micarl --remake " + dir + "/seed1.csv >" + root + "/out 2>" + root + "/err";
   CHECK(run_shell(remake) == 0);
   CHECK(read_text(root + "/out").find(dir + "/seed1.csv: remade with its new columns (eval_end)") != std::string::npos);
   // Now the stored run is the re-run, eval_end and all; its provenance says what was compared.
@@ -166,7 +174,7 @@ TEST_CASE("--remake: a run stored before eval_end gets it only when every column
   { std::ofstream(dir + "/seed1.csv") << tampered; }
   { std::ofstream(dir + "/seed1.provenance") << old_provenance; }
   CHECK(run_shell(remake) != 0);
-  CHECK(read_text(root + "/out").find(dir + "/seed1.csv: differs from row 100") != std::string::npos);
+  CHECK(read_text(root + "/out").find(dir + "/seed1.csv: differs from row 5") != std::string::npos);
   CHECK(read_text(root + "/out").find("kept as it was; the re-run that differs is build/remake/" + dir + "/seed1.csv") != std::string::npos);
   CHECK(read_text(dir + "/seed1.csv") == tampered);
   CHECK(read_text(dir + "/seed1.provenance") == old_provenance);
