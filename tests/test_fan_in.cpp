@@ -13,6 +13,7 @@
 #include "micarl/delta_model.hpp"
 #include "micarl/micarl.hpp"
 #include "micarl/micarl_limits.hpp"
+#include "delta_model_checks.hpp"
 
 using namespace micarl;
 
@@ -143,32 +144,17 @@ TEST_CASE("fan-in block: forward pass is the explicit formula, gradient matches 
     model.values(theta.data(), x, delta);
     CHECK((delta - expected).cwiseAbs().maxCoeff() < 1e-12);
 
-    Eigen::VectorXd grad(theta.size()), scratch(theta.size());
+    Eigen::VectorXd grad(theta.size());
     const double loss = model.loss_and_gradient(theta.data(), x, a.data(), t.data(), grad.data());
     double direct = 0;
     for (int j = 0; j < batch; ++j) direct += (expected(a[j], j) - t[j]) * (expected(a[j], j) - t[j]) / batch;
     CHECK(loss == doctest::Approx(direct).epsilon(1e-12));
-    const double step = 1e-6;
-    double worst = 0;
-    for (Eigen::Index p = 0; p < theta.size(); ++p) {
-      Eigen::VectorXd plus = theta, minus = theta;
-      plus[p] += step, minus[p] -= step;
-      const double numeric = (model.loss_and_gradient(plus.data(), x, a.data(), t.data(), scratch.data()) -
-                              model.loss_and_gradient(minus.data(), x, a.data(), t.data(), scratch.data())) / (2 * step);
-      worst = std::max(worst, std::abs(numeric - grad[p]) / (1e-6 + std::abs(numeric)));
-    }
-    CHECK(worst < 1e-5);
+    CHECK(micarl::testing::worst_gradient_error(model, theta, x, a, t, grad) < 1e-5);
     CHECK(model.block_weights_t(grad.data()).cwiseAbs().maxCoeff() > 1e-6);
     CHECK(model.delta_old_t(grad.data()).cwiseAbs().maxCoeff() > 1e-6);
 
     DeltaModel<float> model_f(d, n, actions, act, shape.in);
-    const Eigen::VectorXf theta_f = theta.cast<float>();
-    const Eigen::MatrixXf x_f = x.cast<float>();
-    std::vector<float> t_f(t.begin(), t.end());
-    Eigen::VectorXf grad_f(theta.size());
-    const float loss_f = model_f.loss_and_gradient(theta_f.data(), x_f, a.data(), t_f.data(), grad_f.data());
-    CHECK(std::abs(loss_f - loss) < 1e-5 * (1 + loss));
-    CHECK((grad_f.cast<double>() - grad).cwiseAbs().maxCoeff() < 1e-5 * (1 + grad.cwiseAbs().maxCoeff()));
+    micarl::testing::check_float_agrees(model_f, theta, x, a, t, loss, grad);
   }
   CHECK_THROWS_AS(DeltaModel<float>(10, 3, 2, Activation::tanh, BlockInputs{4, 8, 5}), std::invalid_argument);  // past the rows
 }

@@ -11,6 +11,7 @@
 #include "micarl/micarl_kernels.hpp"
 #include "common/policy_stats.hpp"
 #include "io/run_log.hpp"
+#include "delta_model_checks.hpp"
 
 using namespace micarl;
 
@@ -154,18 +155,9 @@ TEST_CASE("the analytic gradients of the new block and the delta head match cent
     std::vector<int> a(batch);
     std::vector<double> t(batch);
     for (int j = 0; j < batch; ++j) a[j] = rng.uniform_int(actions), t[j] = rng.uniform(-2, 2);
-    Eigen::VectorXd grad(theta.size()), scratch(theta.size());
-    model.loss_and_gradient(theta.data(), x, a.data(), t.data(), grad.data());
-    const double h = 1e-6;
-    double worst = 0;
-    for (Eigen::Index p = 0; p < theta.size(); ++p) {
-      Eigen::VectorXd plus = theta, minus = theta;
-      plus[p] += h, minus[p] -= h;
-      const double numeric = (model.loss_and_gradient(plus.data(), x, a.data(), t.data(), scratch.data()) -
-                              model.loss_and_gradient(minus.data(), x, a.data(), t.data(), scratch.data())) / (2 * h);
-      worst = std::max(worst, std::abs(numeric - grad[p]) / (1e-6 + std::abs(numeric)));
-    }
-    CHECK(worst < 1e-5);
+    Eigen::VectorXd grad(theta.size());
+    const double loss_d = model.loss_and_gradient(theta.data(), x, a.data(), t.data(), grad.data());
+    CHECK(micarl::testing::worst_gradient_error(model, theta, x, a, t, grad) < 1e-5);
     // Every part of the layout receives a gradient (block weights, block bias, head, head bias).
     CHECK(model.block_weights_t(grad.data()).cwiseAbs().maxCoeff() > 1e-6);
     CHECK(model.block_bias(grad.data()).cwiseAbs().maxCoeff() > 1e-6);
@@ -174,14 +166,7 @@ TEST_CASE("the analytic gradients of the new block and the delta head match cent
     CHECK(model.delta_bias(grad.data()).cwiseAbs().maxCoeff() > 1e-6);
     // The float instance used in training is the same code: it agrees with double to float accuracy.
     DeltaModel<float> model_f(d, n, actions, act);
-    const Eigen::VectorXf theta_f = theta.cast<float>();
-    const Eigen::MatrixXf x_f = x.cast<float>();
-    std::vector<float> t_f(t.begin(), t.end());
-    Eigen::VectorXf grad_f(theta.size());
-    const double loss_d = model.loss_and_gradient(theta.data(), x, a.data(), t.data(), grad.data());
-    const float loss_f = model_f.loss_and_gradient(theta_f.data(), x_f, a.data(), t_f.data(), grad_f.data());
-    CHECK(std::abs(loss_f - loss_d) < 1e-5 * (1 + loss_d));
-    CHECK((grad_f.cast<double>() - grad).cwiseAbs().maxCoeff() < 1e-5 * (1 + grad.cwiseAbs().maxCoeff()));
+    micarl::testing::check_float_agrees(model_f, theta, x, a, t, loss_d, grad);
     // delta(s, .) from values() is the forward pass of the loss.
     Eigen::MatrixXd delta(actions, batch);
     model.values(theta.data(), x, delta);
