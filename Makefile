@@ -60,11 +60,12 @@ help:
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 3); also figure-4env (Fig. 4), figure-n (Fig. 5),"
 	@echo "                   figure-final (each seed's final reward, IQM and interval), figure-seeds (each seed's"
 	@echo "                   curve, FIGURE_SEEDS=10 for ten), figure-grid (the grid's heatmaps), figure-cost (seconds per"
-	@echo "                   iteration, full cascade against --fan-in); BAND=ci shades the interval"
+	@echo "                   iteration, full cascade against --fan-in), figure-long (the longer runs); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 4 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make fan-in       the fixed fan-in cascade (--fan-in n and 4n) against the full one, each paper setting, 5 seeds"
+	@echo "make long-runs    3M steps (300 iterations) with the fan-in the registry's rule picked, 5 seeds (beyond the paper)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
 	@echo "                   and the generated blocks of REPRODUCE.md"
 	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
@@ -257,6 +258,14 @@ FAN_IN_CONFIGS := $(foreach a,$(fan_in_ablations),$(subst :,-,$a))
 fan-in:
 	$(call planned,make fan-in,$(call runs_of,$(FAN_IN_CONFIGS)))
 
+# The longer runs (beyond the paper): 3M steps (300 iterations), five seeds, of each environment's
+# long_runs (CONFIG:SUFFIX: only CONFIG-SUFFIX trains; the paper's CONFIG is stored).
+LONG_PAIRS := $(foreach e,$(ENVS),$(long_runs.$e))
+LONG_CONFIGS := $(foreach a,$(LONG_PAIRS),$(subst :,-,$a))
+.PHONY: long-runs
+long-runs:
+	$(call planned,make long-runs,$(call runs_of,$(LONG_CONFIGS)))
+
 # The sweep (Sec. 4): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv over the registry's axes.
 # Each cell's settings and its twin (the paper's run of the same n and eta, below) are looked up
 # by its name, SWEEP_ARGS_NAME and SWEEP_TWIN_NAME, written here as the grid is enumerated.
@@ -334,11 +343,12 @@ check-report: deps
 # BAND=ci shades the 95% t interval of the mean instead of the paper's +-1 std, into
 # figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
-FIGURES := zoom 4env n final seeds grid cost
+FIGURES := zoom 4env n final seeds grid cost long
 FIGURE_CONFIGS_zoom := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_4env := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_n    := $(N_CONFIGS)
 FIGURE_CONFIGS_cost := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e)) $(FAN_IN_CONFIGS)
+FIGURE_CONFIGS_long := $(foreach a,$(LONG_PAIRS),$(firstword $(subst :, ,$a))) $(LONG_CONFIGS)
 # The registry's lists as gnuplot variables (words separated by spaces): envs, each one's best
 # setting (bests, and its n and eta: best_n, best_eta), the n of figure-n, the environments and y
 # ranges of figure-zoom, the grid's axes; seeds: how many seeds figure-seeds draws.
@@ -347,7 +357,7 @@ GNUPLOT_VARS = envs='$(ENVS)'; bests='$(foreach e,$(ENVS),$(BEST_$e))'; best_n='
   zoom_bests='$(foreach e,$(zoom_envs),$(BEST_$e))'; zoom_ylow='$(foreach e,$(zoom_envs),$(word 1,$(zoom_y.$e)))'; \
   zoom_yhigh='$(foreach e,$(zoom_envs),$(word 2,$(zoom_y.$e)))'; band='$(BAND)'; seeds=$(FIGURE_SEEDS); \
   paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; \
-  fan_pairs='$(fan_in_ablations)'
+  fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values

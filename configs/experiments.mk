@@ -69,3 +69,18 @@ fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:f
 # The longer runs (3M steps, 300 iterations, five seeds) use each environment's better fan-in of
 # those comparisons, by a rule fixed before their runs: the fan-in of n (the cheaper) unless its
 # comparison with the full cascade makes a difference and that of 4n does not; then 4n.
+# MountainCar's n = 10 run takes n = 50's choice, in blocks (it has no comparison of its own).
+# long_runs.ENV: CONFIG:SUFFIX, the paper's 1M-step run CONFIG beside CONFIG-SUFFIX, its longer run
+# (`make long-runs`, figure-long, the claims' rows L); written once the comparisons of ENV are
+# complete, and `micarl claims` checks each one against the rule. Empty: not chosen yet.
+long_runs.CartPole-v1 =
+long_runs.Acrobot-v1 =
+long_runs.Pendulum-v1 =
+long_runs.MountainCar-v0 =
+# What each environment's longer runs are asked (src/results/claims.cpp, long_questions): keeps-500
+# (does CartPole stay at 500?), residual (does the Bellman residual that the paper calls
+# persistent fall with more iterations, and the return rise?), learns (does MountainCar learn?).
+long_asks.CartPole-v1 = keeps-500
+long_asks.Acrobot-v1 = residual
+long_asks.Pendulum-v1 = residual
+long_asks.MountainCar-v0 = learns

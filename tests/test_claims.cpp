@@ -19,12 +19,12 @@ namespace {
 // Five seeds of CONFIG whose reward (or eval_reward) follows reward(row, seed).
 template <class Reward>
 void write_runs(const std::string& root, const std::string& config, Reward&& reward, double loss = 1e-3,
-                double entropy = 0.65, double kl = 1e-4, int seeds = 5) {
+                double entropy = 0.65, double kl = 1e-4, int seeds = 5, int rows = 100) {
   fs::create_directories(root + "/runs/" + config);
   for (int seed = 1; seed <= seeds; ++seed) {
     std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
     f << RunLog::header(RunSchema::micarl, false) << "\n";
-    for (int row = 1; row <= 100; ++row) {
+    for (int row = 1; row <= rows; ++row) {
       const double r = reward(row, seed);
       f << row << "," << row * 10000 << "," << r << "," << r << "," << loss << "," << entropy << ","
         << (row == 1 ? 0.1 : kl) << ",10,1.0\n";
@@ -472,4 +472,90 @@ TEST_CASE("markdown_table_latex: each table of a report block a longtable, its t
   // A cell's escaped bars (an absolute value, |x|) are bars again, not cell ends.
   CHECK(markdown_table_latex("| a | b |\n|---|---|\n| (y - x) / \\|x\\| | 1 |\n").find("(y - x) / \\textbar{}x\\textbar{} & 1") !=
         std::string::npos);
+}
+
+namespace {
+
+// Five seeds of a run of `rows` rows whose reward and loss follow reward(row, seed) and
+// loss(row, seed), with its settings record (env, n, fan-in) beside each seed.
+template <class Reward, class Loss>
+void write_long(const std::string& root, const std::string& config, const std::string& env, int n, const std::string& fan_in,
+                int rows, Reward&& reward, Loss&& loss) {
+  fs::create_directories(root + "/runs/" + config);
+  for (int seed = 1; seed <= 5; ++seed) {
+    const std::string stem = root + "/runs/" + config + "/seed" + std::to_string(seed);
+    std::ofstream f(stem + ".csv");
+    f << RunLog::header(RunSchema::micarl, false) << "\n";
+    for (int row = 1; row <= rows; ++row)
+      f << row << "," << row * 10000 << "," << reward(row, seed) << "," << reward(row, seed) << "," << loss(row, seed)
+        << ",0.9," << (row == 1 ? 0.1 : 1e-4) << ",10,1.0\n";
+    std::ofstream(stem + ".settings") << "# The settings of this run\nseed=" << seed << "\nenv=" << env << "\nn=" << n
+                                      << "\nfan-in=" << fan_in << "\niterations=" << rows << "\n";
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and each environment's question") {
+  const std::string root = "build/test_claims_long";
+  fs::remove_all(root);
+  const std::string acrobot = "micarl-Acrobot-v1-n50-eta1", mc = "micarl-MountainCar-v0-n50-eta0.1",
+                    cartpole = "micarl-CartPole-v1-n10-eta0.1";
+  const auto flat = [](double level) { return [=](int row, int seed) { return level + 3.0 * seed + (row % 2); }; };
+  const auto constant = [](double v) { return [=](int, int) { return v; }; };
+  // Acrobot: one block (fan50) differs from the full cascade, four (fan200) do not: the rule picks four.
+  write_long(root, acrobot, "Acrobot-v1", 50, "all", 100, flat(-72), constant(1.6));
+  write_long(root, acrobot + "-fan50", "Acrobot-v1", 50, "50", 100, flat(-82), constant(2.3));
+  write_long(root, acrobot + "-fan200", "Acrobot-v1", 50, "200", 100, flat(-72), constant(1.6));
+  // Its longer run: the loss halves after row 100 (1.6 to 0.8, a little spread over seeds), the reward rises by 5.
+  write_long(root, acrobot + "-fan200-long", "Acrobot-v1", 50, "200", 300,
+             [](int row, int seed) { return (row > 100 ? -67.0 : -72.0) + seed; },
+             [](int row, int seed) { return (row > 100 ? 0.8 : 1.6) + 0.01 * seed; });
+  // MountainCar: neither fan-in differs (the rule keeps one block); 3 of 5 longer seeds learn after row 150.
+  write_long(root, mc, "MountainCar-v0", 50, "all", 100, constant(-200), constant(0.1));
+  write_long(root, mc + "-fan50", "MountainCar-v0", 50, "50", 100, constant(-200), constant(0.1));
+  write_long(root, mc + "-fan200", "MountainCar-v0", 50, "200", 100, constant(-200), constant(0.1));
+  write_long(root, mc + "-fan50-long", "MountainCar-v0", 50, "50", 300,
+             [](int row, int seed) { return seed <= 3 && row > 150 ? -120.0 : -200.0; }, constant(0.1));
+  // CartPole: no comparison stored (the rule cannot be applied); the longer run stays at 500.
+  write_long(root, cartpole, "CartPole-v1", 10, "all", 100, constant(500), constant(0.05));
+  write_long(root, cartpole + "-fan10-long", "CartPole-v1", 10, "10", 300, constant(500), constant(0.05));
+
+  ClaimInputs in = inputs(root);
+  in.fan_in_pairs = {acrobot + ":fan50", acrobot + ":fan200", mc + ":fan50", mc + ":fan200"};
+  // (long_asks: the registry's, residual for Acrobot, learns for MountainCar, keeps-500 for CartPole)
+  in.long_runs = {{"Acrobot-v1", {acrobot + ":fan200-long"}}, {"MountainCar-v0", {mc + ":fan50-long"}},
+                  {"CartPole-v1", {cartpole + ":fan10-long"}}};
+  auto checks = evaluate_claims(in);
+  const ClaimCheck& rule = find(checks, "Acrobot micarl-Acrobot-v1-n50-eta1-fan200-long: its fan-in is the rule");
+  CHECK(rule.claim == "L");
+  CHECK(rule.verdict == "holds");
+  CHECK(rule.measured.find("the rule picks 4") != std::string::npos);
+  CHECK(rule.verdict10 == "not run (seeds 6-10 not stored)");
+  const ClaimCheck& residual = find(checks, "Acrobot micarl-Acrobot-v1-n50-eta1-fan200-long: the Bellman residual falls");
+  CHECK(residual.verdict == "holds");
+  CHECK(residual.measured.find("change of loss -0.8, 95% t interval") == 0);
+  CHECK(find(checks, "fan200-long: the return improves").verdict == "holds");
+  CHECK(find(checks, "MountainCar micarl-MountainCar-v0-n50-eta0.1-fan50-long: its fan-in is the rule").verdict == "holds");
+  const ClaimCheck& learns = find(checks, "fan50-long: MicaRL learns given");
+  CHECK(learns.verdict.rfind("inconclusive at 5 seeds", 0) == 0);
+  CHECK(learns.measured.find("3 of 5 seeds") != std::string::npos);
+  CHECK(learns.measured.find("seed 1 from iteration 151") != std::string::npos);
+  CHECK(learns.measured.find("at 1M steps (rows 91-100) 0 of 5; the 1M-step full cascade 0 of 5") != std::string::npos);
+  CHECK(find(checks, "fan10-long: its fan-in is the rule").verdict == "not run");
+  CHECK(find(checks, "fan10-long: keeps 500").verdict == "holds");
+  CHECK(find(checks, "fan10-long: does not fall back").verdict == "holds");
+  // The summary counts the paper's checks apart from these.
+  CHECK(verdict_summary(checks).find(". Beyond the paper, the longer runs (L): ") != std::string::npos);
+
+  // A longer run whose fan-in is not the rule's: one block where the rule picks four.
+  write_long(root, acrobot + "-fan200-long", "Acrobot-v1", 50, "50", 300, constant(-70), constant(1.0));
+  checks = evaluate_claims(in);
+  CHECK(find(checks, "fan200-long: its fan-in is the rule").verdict == "does not hold");
+  // A comparison with seeds missing cannot apply the rule yet.
+  fs::remove(root + "/runs/" + acrobot + "-fan200/seed5.csv");
+  checks = evaluate_claims(in);
+  CHECK(find(checks, "fan200-long: its fan-in is the rule").verdict == "not run");
+  CHECK(find(checks, "fan200-long: its fan-in is the rule").measured.find("is not complete") != std::string::npos);
+  fs::remove_all(root);
 }

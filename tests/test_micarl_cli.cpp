@@ -192,4 +192,14 @@ TEST_CASE("--fan-in on the command line: all or a whole number; refused otherwis
   REQUIRE(run_trainer(args + " --fan-in 2 --out build/test_fan_2.csv", "build/test_fan.out", "build/test_fan.err") == 0);
   CHECK(micarl::testing::without_seconds("build/test_fan_all.csv") == micarl::testing::without_seconds("build/test_fan_6.csv"));
   CHECK(micarl::testing::without_seconds("build/test_fan_all.csv") != micarl::testing::without_seconds("build/test_fan_2.csv"));
+  // A longer run (the checks L) begins as the shorter one of its seed, row for row: nothing that
+  // shapes an iteration depends on how many iterations follow, so the 300-iteration runs' rows
+  // 1-100 are the 100-iteration fan-in runs'.
+  std::string five = args;
+  five.replace(five.find("--iterations 3"), 14, "--iterations 5");
+  REQUIRE(run_trainer(five + " --fan-in 2 --out build/test_fan_2_long.csv", "build/test_fan.out", "build/test_fan.err") == 0);
+  const std::string shorter = micarl::testing::without_seconds("build/test_fan_2.csv"),
+                    longer = micarl::testing::without_seconds("build/test_fan_2_long.csv");
+  CHECK(longer.size() > shorter.size());
+  CHECK(longer.compare(0, shorter.size(), shorter) == 0);
 }

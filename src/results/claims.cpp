@@ -1104,6 +1104,168 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
                  }});
 }
 
+// ---- L, the longer runs (ours, beyond the paper) ---------------------------------------------
+
+// A stored run's own record of its settings (RESULTS/runs/CONFIG/seedK.settings, key=value lines):
+// the first stored seed's; empty when no seed has one.
+std::map<std::string, std::string> run_settings(const std::string& results_dir, const std::string& config,
+                                                const std::vector<int>& seeds) {
+  std::map<std::string, std::string> settings;
+  for (int seed : seeds) {
+    std::ifstream f(results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".settings");
+    if (!f) continue;
+    for (std::string line; std::getline(f, line);) {
+      const auto eq = line.find('=');
+      if (!line.empty() && line[0] != '#' && eq != std::string::npos) settings[line.substr(0, eq)] = line.substr(eq + 1);
+    }
+    return settings;
+  }
+  return settings;
+}
+
+// A run's fan-in in blocks of its n (0: the full cascade, or no record), from its settings.
+double fan_in_blocks(const std::map<std::string, std::string>& settings) {
+  const auto fan = settings.find("fan-in"), n = settings.find("n");
+  if (fan == settings.end() || n == settings.end() || fan->second == "all") return 0;
+  return std::stod(fan->second) / std::stod(n->second);
+}
+
+// The registry's rule for a longer run's fan-in, fixed before those runs: one block (a fan-in of
+// n) unless one block's comparison with the full cascade (fan_in_pairs, the same environment,
+// the same n when there is one) makes a difference and that of four blocks (4n) does not; then
+// four. The verdict says whether the stored longer run's fan-in is the one the rule picks.
+Measurement follows_fan_in_rule(const ClaimInputs& in, const std::string& long_config) {
+  Measurement m;
+  m.method = Method::verdict_given;
+  m.seeds = static_cast<int>(in.seeds.size());
+  const auto settings = run_settings(in.results_dir, long_config, in.seeds);
+  if (settings.empty()) {
+    m.not_run = "missing: " + in.results_dir + "/runs/" + long_config + "/seedK.settings";
+    return m;
+  }
+  const std::string env = settings.at("env"), n = settings.at("n");
+  // The comparisons of this environment at this n, else at any n (counted in blocks).
+  std::map<double, std::pair<std::string, std::string>> same_n, any_n;  // blocks -> (pair, verdict)
+  for (const auto& pair : in.fan_in_pairs) {
+    ClaimInputs one = in;
+    one.ablations = {pair};
+    const AblationCheck a = evaluate_ablations(one).front();
+    const auto variant = run_settings(in.results_dir, a.variant, in.seeds);
+    if (variant.empty() || variant.at("env") != env) continue;
+    (variant.at("n") == n ? same_n : any_n)[fan_in_blocks(variant)] = {pair, a.verdict};
+  }
+  const auto& by_blocks = same_n.empty() ? any_n : same_n;
+  if (!by_blocks.count(1) || !by_blocks.count(4)) {
+    m.not_run = "no stored comparison of one and of four blocks on " + env;
+    return m;
+  }
+  const auto &one = by_blocks.at(1), &four = by_blocks.at(4);
+  for (const auto* side : {&one, &four})
+    if (side->second == kNotRun || side->second.find("provisional") != std::string::npos) {
+      m.not_run = "the comparison " + side->first + " is not complete (" + side->second + ")";
+      return m;
+    }
+  const bool differs1 = one.second == "makes a difference", differs4 = four.second == "makes a difference";
+  const double chosen = differs1 && !differs4 ? 4 : 1, blocks = fan_in_blocks(settings);
+  m.estimate = blocks;
+  m.label = "blocks of n:";
+  m.verdict = blocks == chosen ? kHolds : kFails;
+  m.detail = "fan-in " + settings.at("fan-in") + "; one block (" + one.first + ") " + one.second + ", four (" + four.first +
+             ") " + four.second + ": the rule picks " + fmt(chosen);
+  return m;
+}
+
+// The lowest mean of `rows` consecutive rows of COLUMN from row `from` (0-based) on.
+double lowest_window(const ResultsTable& seed, const std::string& column, long from, long rows = kFinalRows) {
+  const auto v = seed.values(column);
+  double lowest = INFINITY;
+  for (long k = from; k + rows <= static_cast<long>(v.size()); ++k) lowest = std::min(lowest, window_mean(seed, column, k, k + rows));
+  return lowest;
+}
+
+// The paper's run length, 100 iterations of 10 000 steps: its last 10 rows are rows 91-100.
+constexpr long kPaperRows = 100;
+PerSeed at_paper_end(const std::string& column) { return window_of(column, kPaperRows - kFinalRows, kPaperRows); }
+// A seed's final COLUMN minus its COLUMN at the paper's end: what the longer run adds.
+PerSeed gain_of(const std::string& column) {
+  return [column](const ResultsTable& s) { return final_value(s, column) - window_mean(s, column, kPaperRows - kFinalRows, kPaperRows); };
+}
+// The mean over seeds of gain_of(COLUMN) (t interval), with both levels and the final COLUMN of
+// the paper's 1M-step full cascade beside it.
+Measurement gain_measure(const SeedCurves& longer, const SeedCurves& paper, const std::string& column) {
+  return with_detail(mean_measure({&longer, {column}}, gain_of(column), "change of " + column),
+                     "rows 91-100 " + fmt(mean_of(per_seed(longer, at_paper_end(column)))) + ", last 10 rows " +
+                         fmt(mean_of(per_seed(longer, final_of(column)))) + "; the 1M-step full cascade " +
+                         fmt(mean_of(per_seed(paper, final_of(column)))));
+}
+std::string counts_of(const SeedCurves& c, const Passes& pass) {
+  int k = 0;
+  for (const auto& s : c.seeds) k += pass(s);
+  return std::to_string(k) + " of " + std::to_string(c.size());
+}
+
+// The questions of the longer runs, per environment: does the
+// residual that the paper calls persistent fall with more iterations (Acrobot, Pendulum), does
+// MicaRL learn MountainCar given time, does CartPole stay at 500. Each row reads the longer run
+// (300 iterations) and, for its detail, the 1M-step full cascade CONFIG beside it.
+struct LongQuestion {
+  std::string asks;  // the question's name, as the registry's long_asks.ENV gives it
+  std::string what, criterion;
+  Criterion accepts;
+  std::function<Measurement(const SeedCurves& longer, const SeedCurves& paper)> measure;
+};
+const std::vector<LongQuestion>& long_questions() {
+  static const std::vector<LongQuestion> rows = {
+      {"keeps-500", "keeps 500 to the end", "final reward (mean of the last 10 rows, mean over seeds) >= 475", at_least(475),
+       [](const SeedCurves& l, const SeedCurves& p) {
+         return with_detail(mean_measure({&l, {"reward"}}, final_of("reward"), "final reward"),
+                            "the 1M-step full cascade " + fmt(mean_of(per_seed(p, final_of("reward")))));
+       }},
+      {"keeps-500", "does not fall back after the paper's 1M steps",
+       "the lowest mean of 10 consecutive rows after row 100, mean over seeds >= 450", at_least(450),
+       [](const SeedCurves& l, const SeedCurves&) {
+         return mean_measure({&l, {"reward"}}, [](const ResultsTable& s) { return lowest_window(s, "reward", kPaperRows); },
+                             "lowest 10-row mean");
+       }},
+      {"residual", "the Bellman residual falls with more iterations",
+       "per seed, loss over the last 10 rows - loss over rows 91-100 (at 1M steps), mean < 0", below(0),
+       [](const SeedCurves& l, const SeedCurves& p) { return gain_measure(l, p, "loss"); }},
+      {"residual", "the return improves with more iterations",
+       "per seed, final reward - reward over rows 91-100 (at 1M steps), mean > 0", above(0),
+       [](const SeedCurves& l, const SeedCurves& p) { return gain_measure(l, p, "reward"); }},
+      {"learns", "MicaRL learns given three times the steps",
+       "share of seeds whose final reward > -190 (learns) > 1/2", above(0.5), [](const SeedCurves& l, const SeedCurves& p) {
+         const Passes at_1m = [](const ResultsTable& s) { return at_paper_end("reward")(s) > kMountainCarLearnsAbove; };
+         return with_detail(share_measure({&l, {"reward"}}, final_above("reward", kMountainCarLearnsAbove), "share of seeds"),
+                            learning_iterations(l) + "; at 1M steps (rows 91-100) " + counts_of(l, at_1m) +
+                                "; the 1M-step full cascade " + counts_of(p, final_above("reward", kMountainCarLearnsAbove)));
+       }},
+  };
+  return rows;
+}
+
+void add_long(std::vector<Check>& t, const ClaimInputs& in) {
+  for (const auto& env : in.envs) {
+    const auto it = in.long_runs.find(env);
+    if (it == in.long_runs.end()) continue;
+    for (const auto& pair : it->second) {
+      const auto colon = pair.find(':');
+      const std::string paper = pair.substr(0, colon), longer = paper + "-" + pair.substr(colon + 1);
+      const std::string name = env.substr(0, env.find('-')) + " " + longer;
+      t.push_back({"L", name + ": its fan-in is the rule's (fixed before the runs)",
+                   "one block (fan-in n) unless one block's comparison with the full cascade makes a difference and four "
+                   "blocks' (4n) does not",
+                   between(0, 0), [longer](Runs& r) { return follows_fan_in_rule(r.inputs(), longer); }});
+      const auto asks = in.long_asks.find(env);
+      for (const auto& q : long_questions())
+        if (asks != in.long_asks.end() && q.asks == asks->second)
+          t.push_back({"L", name + ": " + q.what, q.criterion, q.accepts, [q, paper, longer](Runs& r) {
+                         return q.measure(r(longer), r(paper));
+                       }});
+    }
+  }
+}
+
 // The whole table, in the report's order.
 std::vector<Check> claim_table(const ClaimInputs& in) {
   std::vector<Check> t;
@@ -1114,6 +1276,7 @@ std::vector<Check> claim_table(const ClaimInputs& in) {
   add_c5(t, in);
   add_c6(t, in);
   add_authors(t, in);
+  add_long(t, in);
   return t;
 }
 
@@ -1238,7 +1401,12 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
   in.paper_epochs = std::stoi(registry.word("paper_e"));
   in.ablations = registry.words("ablations");
   for (const auto& config : registry.words("precision_configs")) in.ablations.push_back(config + ":bf16");
-  for (const auto& pair : registry.words("fan_in_ablations")) in.ablations.push_back(pair);
+  in.fan_in_pairs = registry.words("fan_in_ablations");
+  for (const auto& pair : in.fan_in_pairs) in.ablations.push_back(pair);
+  for (const auto& env : in.envs) {
+    in.long_runs[env] = registry.words("long_runs." + env);
+    in.long_asks[env] = registry.word("long_asks." + env);
+  }
 }
 
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs) {
@@ -1370,13 +1538,20 @@ std::string verdict_counts(const std::vector<std::string>& verdicts, const std::
 }  // namespace
 
 std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
-  std::vector<std::string> five, ten;
+  // The checks L (the longer runs, ours: five seeds, no seeds 6-10) are counted on their own.
+  std::vector<std::string> five, ten, longer;
   for (const auto& c : checks) {
+    if (c.claim == "L") {
+      longer.push_back(c.verdict);
+      continue;
+    }
     five.push_back(c.verdict);
     if (c.verdict10.rfind("as at seeds 1-5", 0) != 0) ten.push_back(c.verdict10);  // the grid: one seed, counted once
   }
-  return "At seeds 1-5 (the paper's): " + verdict_counts(five, " checks") + ". At seeds 1-10 (the " +
-         std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, "");
+  std::string s = "At seeds 1-5 (the paper's): " + verdict_counts(five, " checks") + ". At seeds 1-10 (the " +
+                  std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, "");
+  if (!longer.empty()) s += ". Beyond the paper, the longer runs (L): " + verdict_counts(longer, "");
+  return s;
 }
 
 namespace {

@@ -67,6 +67,12 @@ struct ClaimInputs {
   std::vector<int> sweep_epochs;
   int paper_epochs = 0;
   std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
+  std::vector<std::string> fan_in_pairs;        // the fan-in comparisons among them (CONFIG:fanM)
+  // The longer runs (beyond the paper, the checks L), per environment: "CONFIG:SUFFIX", the
+  // paper's 1M-step full cascade CONFIG beside CONFIG-SUFFIX, its run of 300 iterations with the
+  // fan-in that the registry's rule picks from fan_in_pairs.
+  std::map<std::string, std::vector<std::string>> long_runs;
+  std::map<std::string, std::string> long_asks;  // env id -> what its longer runs are asked (claims.cpp, long_questions)
 };
 
 // Sets every list of IN from the registry: the environments, their best settings (best, best_n,
