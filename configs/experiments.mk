@@ -74,7 +74,7 @@ fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:f
 # (`make long-runs`, figure-long, the claims' rows L); written once the comparisons of ENV are
 # complete, and `micarl claims` checks each one against the rule. Empty: not chosen yet.
 long_runs.CartPole-v1 =
-long_runs.Acrobot-v1 =
+long_runs.Acrobot-v1 = micarl-Acrobot-v1-n50-eta1:fan200-long
 long_runs.Pendulum-v1 =
 long_runs.MountainCar-v0 =
 # What each environment's longer runs are asked (src/results/claims.cpp, long_questions): keeps-500
