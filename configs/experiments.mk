@@ -68,12 +68,13 @@ authors_pair_eta = 1 5
 fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:fan200 micarl-CartPole-v1-n10-eta0.1:fan10 micarl-CartPole-v1-n10-eta0.1:fan40 micarl-Pendulum-v1-n50-eta0.1:fan50 micarl-Pendulum-v1-n50-eta0.1:fan200 micarl-MountainCar-v0-n50-eta0.1:fan50 micarl-MountainCar-v0-n50-eta0.1:fan200
 # The longer runs (3M steps, 300 iterations, five seeds) use each environment's better fan-in of
 # those comparisons, by a rule fixed before their runs: the fan-in of n (the cheaper) unless its
-# comparison with the full cascade makes a difference and that of 4n does not; then 4n.
+# comparison with the full cascade makes a difference and that of 4n does not; then 4n (so n's
+# comparison decides alone when it makes no difference).
 # MountainCar's n = 10 run takes n = 50's choice, in blocks (it has no comparison of its own).
 # long_runs.ENV: CONFIG:SUFFIX, the paper's 1M-step run CONFIG beside CONFIG-SUFFIX, its longer run
 # (`make long-runs`, figure-long, the claims' rows L); written once the comparisons of ENV are
 # complete, and `micarl claims` checks each one against the rule. Empty: not chosen yet.
-long_runs.CartPole-v1 =
+long_runs.CartPole-v1 = micarl-CartPole-v1-n10-eta0.1:fan10-long
 long_runs.Acrobot-v1 = micarl-Acrobot-v1-n50-eta1:fan200-long
 long_runs.Pendulum-v1 =
 long_runs.MountainCar-v0 =

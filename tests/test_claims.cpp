@@ -552,10 +552,15 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   write_long(root, acrobot + "-fan200-long", "Acrobot-v1", 50, "50", 300, constant(-70), constant(1.0));
   checks = evaluate_claims(in);
   CHECK(find(checks, "fan200-long: its fan-in is the rule").verdict == "does not hold");
-  // A comparison with seeds missing cannot apply the rule yet.
+  // Where one block makes a difference, a comparison of four with seeds missing cannot apply the
+  // rule yet; where one block makes none, it decides alone (MountainCar's four blocks missing).
   fs::remove(root + "/runs/" + acrobot + "-fan200/seed5.csv");
+  fs::remove(root + "/runs/" + mc + "-fan200/seed5.csv");
   checks = evaluate_claims(in);
   CHECK(find(checks, "fan200-long: its fan-in is the rule").verdict == "not run");
-  CHECK(find(checks, "fan200-long: its fan-in is the rule").measured.find("is not complete") != std::string::npos);
+  CHECK(find(checks, "fan200-long: its fan-in is the rule").measured.find("four blocks is not complete") != std::string::npos);
+  CHECK(find(checks, "fan50-long: its fan-in is the rule").verdict == "holds");
+  CHECK(find(checks, "fan50-long: its fan-in is the rule").measured.find("makes no difference at 5 seeds: the rule picks 1") !=
+        std::string::npos);
   fs::remove_all(root);
 }

@@ -1155,23 +1155,35 @@ Measurement follows_fan_in_rule(const ClaimInputs& in, const std::string& long_c
     (variant.at("n") == n ? same_n : any_n)[fan_in_blocks(variant)] = {pair, a.verdict};
   }
   const auto& by_blocks = same_n.empty() ? any_n : same_n;
-  if (!by_blocks.count(1) || !by_blocks.count(4)) {
-    m.not_run = "no stored comparison of one and of four blocks on " + env;
+  const auto complete = [](const std::pair<std::string, std::string>& side) {
+    return side.second != kNotRun && side.second.find("provisional") == std::string::npos;
+  };
+  // One block's comparison decides alone when it makes no difference; else four blocks' too.
+  if (!by_blocks.count(1) || !complete(by_blocks.at(1))) {
+    m.not_run = "the comparison of one block on " + env + " is not complete" +
+                (by_blocks.count(1) ? " (" + by_blocks.at(1).first + ": " + by_blocks.at(1).second + ")" : "");
     return m;
   }
-  const auto &one = by_blocks.at(1), &four = by_blocks.at(4);
-  for (const auto* side : {&one, &four})
-    if (side->second == kNotRun || side->second.find("provisional") != std::string::npos) {
-      m.not_run = "the comparison " + side->first + " is not complete (" + side->second + ")";
+  const auto& one = by_blocks.at(1);
+  const bool differs1 = one.second == "makes a difference";
+  std::string four_words;
+  double chosen = 1;
+  if (differs1) {
+    if (!by_blocks.count(4) || !complete(by_blocks.at(4))) {
+      m.not_run = "one block makes a difference on " + env + " and the comparison of four blocks is not complete" +
+                  (by_blocks.count(4) ? " (" + by_blocks.at(4).first + ": " + by_blocks.at(4).second + ")" : "");
       return m;
     }
-  const bool differs1 = one.second == "makes a difference", differs4 = four.second == "makes a difference";
-  const double chosen = differs1 && !differs4 ? 4 : 1, blocks = fan_in_blocks(settings);
+    const auto& four = by_blocks.at(4);
+    chosen = four.second == "makes a difference" ? 1 : 4;
+    four_words = ", four (" + four.first + ") " + four.second;
+  }
+  const double blocks = fan_in_blocks(settings);
   m.estimate = blocks;
   m.label = "blocks of n:";
   m.verdict = blocks == chosen ? kHolds : kFails;
-  m.detail = "fan-in " + settings.at("fan-in") + "; one block (" + one.first + ") " + one.second + ", four (" + four.first +
-             ") " + four.second + ": the rule picks " + fmt(chosen);
+  m.detail = "fan-in " + settings.at("fan-in") + "; one block (" + one.first + ") " + one.second + four_words +
+             ": the rule picks " + fmt(chosen);
   return m;
 }
 
