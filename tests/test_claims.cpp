@@ -543,6 +543,13 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   CHECK(learns.measured.find("seed 1 from iteration 151") != std::string::npos);
   CHECK(learns.measured.find("at 1M steps (rows 91-100) 0 of 5; the 1M-step full cascade 0 of 5") != std::string::npos);
   CHECK(find(checks, "fan10-long: its fan-in is the rule").verdict == "not run");
+  // A run in progress has its settings record before its results: it is not read.
+  write_long(root, acrobot + "-fan50-long", "Acrobot-v1", 50, "50", 300, constant(-70), constant(1.0));
+  for (int seed = 1; seed <= 5; ++seed) fs::remove(root + "/runs/" + acrobot + "-fan50-long/seed" + std::to_string(seed) + ".csv");
+  in.long_runs["Acrobot-v1"].push_back(acrobot + ":fan50-long");
+  checks = evaluate_claims(in);
+  CHECK(find(checks, "Acrobot micarl-Acrobot-v1-n50-eta1-fan50-long: its fan-in is the rule").verdict == "not run");
+  in.long_runs["Acrobot-v1"].pop_back();
   CHECK(find(checks, "fan10-long: keeps 500").verdict == "holds");
   CHECK(find(checks, "fan10-long: does not fall back").verdict == "holds");
   // The summary counts the paper's checks apart from these.

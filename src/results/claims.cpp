@@ -1107,13 +1107,15 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
 // ---- L, the longer runs (ours, beyond the paper) ---------------------------------------------
 
 // A stored run's own record of its settings (RESULTS/runs/CONFIG/seedK.settings, key=value lines):
-// the first stored seed's; empty when no seed has one.
+// the first stored seed's; empty when no seed is stored with one. (A run in progress has its
+// record already: it is not read, so that a verdict never rests on a run not stored.)
 std::map<std::string, std::string> run_settings(const std::string& results_dir, const std::string& config,
                                                 const std::vector<int>& seeds) {
   std::map<std::string, std::string> settings;
   for (int seed : seeds) {
-    std::ifstream f(results_dir + "/runs/" + config + "/seed" + std::to_string(seed) + ".settings");
-    if (!f) continue;
+    const std::string stem = results_dir + "/runs/" + config + "/seed" + std::to_string(seed);
+    std::ifstream f(stem + ".settings");
+    if (!f || !file_exists(stem + ".csv")) continue;
     for (std::string line; std::getline(f, line);) {
       const auto eq = line.find('=');
       if (!line.empty() && line[0] != '#' && eq != std::string::npos) settings[line.substr(0, eq)] = line.substr(eq + 1);
@@ -1140,7 +1142,7 @@ Measurement follows_fan_in_rule(const ClaimInputs& in, const std::string& long_c
   m.seeds = static_cast<int>(in.seeds.size());
   const auto settings = run_settings(in.results_dir, long_config, in.seeds);
   if (settings.empty()) {
-    m.not_run = "missing: " + in.results_dir + "/runs/" + long_config + "/seedK.settings";
+    m.not_run = "missing: " + in.results_dir + "/runs/" + long_config + "/seedK.csv with its seedK.settings";
     return m;
   }
   const std::string env = settings.at("env"), n = settings.at("n");
