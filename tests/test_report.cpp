@@ -293,9 +293,16 @@ TEST_CASE("claims --latex: the article's tables, the report's cost, anchors and 
   REQUIRE(micarl::testing::run_shell("build/micarl claims --results " + results + " " + kBest + " --latex " + tex +
                                      " >/dev/null 2>" + dir + "/err") == 0);
   const std::string written = micarl::testing::read_text(tex);
-  for (const char* table : {"claimtable", "ablationtable", "fanintable", "costtable", "anchortable", "sweeptable"}) {
+  for (const char* table : {"claimtable", "costtable", "anchortable", "sweeptable"}) {
     CAPTURE(table);
     CHECK(written.find("\\newcommand{\\" + std::string(table) + "}") != std::string::npos);
+  }
+  // These two take their caption, set inside the longtable above its first head.
+  for (const char* table : {"ablationtable", "fanintable"}) {
+    CAPTURE(table);
+    const size_t at = written.find("\\newcommand{\\" + std::string(table) + "}[1]{");
+    REQUIRE(at != std::string::npos);
+    CHECK(written.find("\\caption{#1}\\\\\n\\toprule choice", at) < written.find("\\endfirsthead", at));
   }
   // The sweep table: each environment's grid as in the report, its two stored settings in CartPole's.
   const std::string sweep = written.substr(written.find("\\newcommand{\\sweeptable}"));

@@ -1662,14 +1662,17 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
         << latex_text(c.measured) << " & \\textbf{" << latex_text(c.verdict) << "} & " << latex_text(ten_seed_cell(c))
         << " \\\\\n";
   tex << "\\bottomrule\n\\end{longtable}}\n";
-  // The package's choices (\ablationtable) and the fan-in variant (\fanintable, suffix fanM).
+  // The package's choices (\ablationtable{CAPTION}) and the fan-in variant (\fanintable{CAPTION},
+  // suffix fanM): each caption inside its longtable, above the first head (a caption set before a
+  // longtable gets a stray head above it when the table starts on a new page).
   const auto is_fan_in = [](const AblationCheck& a) {
     return std::regex_match(a.variant.substr(a.baseline.size() + 1), std::regex("fan[0-9]+"));
   };
   for (const bool fan_in : {false, true}) {
-    tex << "\\newcommand{\\" << (fan_in ? "fanintable" : "ablationtable") << "}{%\n"
+    const std::string head = "\\toprule choice & configuration & final reward & final loss & final entropy & wall time per run & verdict \\\\ \\midrule";
+    tex << "\\newcommand{\\" << (fan_in ? "fanintable" : "ablationtable") << "}[1]{%\n"
         << "\\begin{longtable}{@{}p{0.14\\linewidth}p{0.13\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.1\\linewidth}p{0.08\\linewidth}@{}}\n"
-        << "\\toprule choice & configuration & final reward & final loss & final entropy & wall time per run & verdict \\\\ \\midrule\\endhead\n";
+        << "\\caption{#1}\\\\\n" << head << "\\endfirsthead\n" << head << "\\endhead\n";
     for (const auto& a : ablations)
       if (is_fan_in(a) == fan_in) {
         // A pair not run: its cells say which runs are missing (results/claims.md has the paths).
