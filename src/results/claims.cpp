@@ -1106,6 +1106,13 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
 
 // ---- L, the longer runs (ours, beyond the paper) ---------------------------------------------
 
+// "CONFIG:SUFFIX" (an ablation, a fan-in pair, a longer run): CONFIG and its variant CONFIG-SUFFIX.
+std::string config_of_pair(const std::string& pair) { return pair.substr(0, pair.find(':')); }
+std::string variant_of_pair(const std::string& pair) {
+  const auto colon = pair.find(':');
+  return colon == std::string::npos ? pair + "-" : pair.substr(0, colon) + "-" + pair.substr(colon + 1);
+}
+
 // A stored run's own record of its settings (RESULTS/runs/CONFIG/seedK.settings, key=value lines):
 // the first stored seed's; empty when no seed is stored with one. (A run in progress has its
 // record already: it is not read, so that a verdict never rests on a run not stored.)
@@ -1149,12 +1156,12 @@ Measurement follows_fan_in_rule(const ClaimInputs& in, const std::string& long_c
   // The comparisons of this environment at this n, else at any n (counted in blocks).
   std::map<double, std::pair<std::string, std::string>> same_n, any_n;  // blocks -> (pair, verdict)
   for (const auto& pair : in.fan_in_pairs) {
+    // (The variant's settings first: only this environment's comparisons are evaluated.)
+    const auto variant = run_settings(in.results_dir, variant_of_pair(pair), in.seeds);
+    if (variant.empty() || variant.at("env") != env) continue;
     ClaimInputs one = in;
     one.ablations = {pair};
-    const AblationCheck a = evaluate_ablations(one).front();
-    const auto variant = run_settings(in.results_dir, a.variant, in.seeds);
-    if (variant.empty() || variant.at("env") != env) continue;
-    (variant.at("n") == n ? same_n : any_n)[fan_in_blocks(variant)] = {pair, a.verdict};
+    (variant.at("n") == n ? same_n : any_n)[fan_in_blocks(variant)] = {pair, evaluate_ablations(one).front().verdict};
   }
   const auto& by_blocks = same_n.empty() ? any_n : same_n;
   const auto complete = [](const std::pair<std::string, std::string>& side) {
@@ -1202,7 +1209,7 @@ constexpr long kPaperRows = 100;
 PerSeed at_paper_end(const std::string& column) { return window_of(column, kPaperRows - kFinalRows, kPaperRows); }
 // A seed's final COLUMN minus its COLUMN at the paper's end: what the longer run adds.
 PerSeed gain_of(const std::string& column) {
-  return [column](const ResultsTable& s) { return final_value(s, column) - window_mean(s, column, kPaperRows - kFinalRows, kPaperRows); };
+  return [final = final_of(column), at_1m = at_paper_end(column)](const ResultsTable& s) { return final(s) - at_1m(s); };
 }
 // The mean over seeds of gain_of(COLUMN) (t interval), with both levels and the final COLUMN of
 // the paper's 1M-step full cascade beside it.
@@ -1263,8 +1270,7 @@ void add_long(std::vector<Check>& t, const ClaimInputs& in) {
     const auto it = in.long_runs.find(env);
     if (it == in.long_runs.end()) continue;
     for (const auto& pair : it->second) {
-      const auto colon = pair.find(':');
-      const std::string paper = pair.substr(0, colon), longer = paper + "-" + pair.substr(colon + 1);
+      const std::string paper = config_of_pair(pair), longer = variant_of_pair(pair);
       const std::string name = env.substr(0, env.find('-')) + " " + longer;
       t.push_back({"L", name + ": its fan-in is the rule's (fixed before the runs)",
                    "one block (fan-in n) unless one block's comparison with the full cascade makes a difference and four "
@@ -1495,9 +1501,9 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
   for (const auto& a : in.ablations) {
     const auto colon = a.find(':');
     AblationCheck c;
-    c.baseline = a.substr(0, colon);
+    c.baseline = config_of_pair(a);
     const std::string suffix = colon == std::string::npos ? "" : a.substr(colon + 1);
-    c.variant = c.baseline + "-" + suffix;
+    c.variant = variant_of_pair(a);
     c.choice = choice_words(suffix);
     const SeedCurves base = load(in.results_dir, c.baseline, in.seeds), variant = load(in.results_dir, c.variant, in.seeds);
     if (base.size() < 2 || variant.size() < 2) {
