@@ -58,3 +58,7 @@ mid(name) = column(name."_mean")
 lo_log(name) = lo(name) > 0 ? lo(name) : mid(name) / 100.0
 log_band_words = band eq "std" ? " (on log axes clipped at mean/100)" : ""
 million_steps(dummy) = column("steps") / 1e6
+# A registry pair CONFIG:SUFFIX (fan_pairs, long_pairs): CONFIG, SUFFIX, and the variant CONFIG-SUFFIX.
+config_of(pair) = pair[1:strstrt(pair, ":") - 1]
+suffix_of(pair) = pair[strstrt(pair, ":") + 1:]
+variant_of(pair) = config_of(pair)."-".suffix_of(pair)

@@ -18,15 +18,13 @@ set format y "%g"
 isa_of(config) = system("awk -F' = ' '$1 == \"isa\" { print ($2 ~ /avx512f/ ? \"AVX-512\" : $2 ~ /avx2/ ? \"AVX2\" : \"portable\"); exit }' results/runs/".config."/seed1.provenance 2>/dev/null")
 build_note(config) = isa_of(config) eq "" ? "" : " (".isa_of(config)." build)"
 # The fan-in pairs of this environment's paper setting: CONFIG:fanM words whose CONFIG is it.
-fan_of(pair) = pair[strstrt(pair, ":") + 1:]
-config_of(pair) = pair[1:strstrt(pair, ":") - 1]
 colors = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e"
 do for [e = 1:words(envs)] {
   best = "micarl-".word(envs, e)."-".word(bests, e)
   set title best
   variants = ""
   do for [p = 1:words(fan_pairs)] {
-    if (config_of(word(fan_pairs, p)) eq best) { variants = variants." ".best."-".fan_of(word(fan_pairs, p)) }
+    if (config_of(word(fan_pairs, p)) eq best) { variants = variants." ".variant_of(word(fan_pairs, p)) }
   }
   configs = best.variants
   # The difference of the cumulative seconds of two rows (row 1: its own).

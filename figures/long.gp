@@ -5,8 +5,6 @@
 # (right, log scale); mean over the stored seeds, shaded +-1 std (or, with band="ci", the t interval
 # of the mean: common.gp). The dotted line marks the paper's 1M steps.
 load "figures/common.gp"
-config_of(pair) = pair[1:strstrt(pair, ":") - 1]
-longer_of(pair) = config_of(pair)."-".pair[strstrt(pair, ":") + 1:]
 rows = words(long_pairs)
 # A run's fan-in, from its own record of its settings (seed 1's).
 fan_in_of(config) = system("awk -F= '$1 == \"fan-in\" { print $2; exit }' results/runs/".config."/seed1.settings 2>/dev/null")
@@ -28,7 +26,7 @@ set multiplot layout rows,2 title "3M steps with a fixed fan-in against the pape
 do for [r = 1:rows] {
   pair = word(long_pairs, r)
   paper = config_of(pair)
-  longer = longer_of(pair)
+  longer = variant_of(pair)
   do for [column = 1:2] {
     set title longer." - ".(column == 1 ? "reward" : "loss")
     stored = seeds_of(paper) + seeds_of(longer)
