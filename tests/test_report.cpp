@@ -418,20 +418,31 @@ TEST_CASE("ablations' wall time: each side's mean from the provenance, a ratio o
   ClaimInputs in = inputs();
   in.results_dir = root;
   in.ablations = {base + ":fan10", base + ":E65"};
+  in.fan_in_pairs = {base + ":fan10"};
+  // The fan-in's M comes from the variant's configuration, not from its name: 12 here, not 10.
+  in.config_dir = root + "/configs";
+  fs::create_directories(in.config_dir);
+  std::ofstream(in.config_dir + "/" + variant + ".ini") << "# a fan-in variant\nalgo = micarl\nfan-in = 12      # all|M\n";
   const auto checks = evaluate_claims(in);
   auto ablations = evaluate_ablations(in);
   REQUIRE(ablations.size() == 2);
-  CHECK(ablations[0].choice == "`--fan-in 10` (a new block reads the inputs and the last 10 units) against the full cascade");
+  CHECK(ablations[0].fan_in);
+  CHECK_FALSE(ablations[1].fan_in);
+  CHECK(ablations[0].choice == "`--fan-in 12` (a new block reads the inputs and the last 12 units) against the full cascade");
   CHECK(ablations[0].wall_time == "0.5 vs 2.0 min (AVX2 against AVX-512 builds: not like for like)");
   CHECK(ablations[1].wall_time == "–");  // E65 not stored
   // `ablations fan`: only the fan-in pairs.
   const std::string fan = render_block("ablations", {"fan"}, {checks, ablations, in});
-  CHECK(fan.find("--fan-in 10") != std::string::npos);
+  CHECK(fan.find("--fan-in 12") != std::string::npos);
   CHECK(fan.find("E = 65") == std::string::npos);
   CHECK_THROWS_AS(render_block("ablations", {"zzz"}, {checks, ablations, in}), std::invalid_argument);
   // Both sides on one instruction set: their ratio.
   for (int seed = 1; seed <= 5; ++seed) provenance(base, seed, "fma+avx2", 66);
   ablations = evaluate_ablations(in);
   CHECK(ablations[0].wall_time == "0.5 vs 1.1 min: 0.45 times");
+  // A fan-in pair whose configuration is gone: a clear error, not a guess from its name.
+  fs::remove(in.config_dir + "/" + variant + ".ini");
+  const std::string missing = "configuration build/test_report_fan/configs/" + variant + ".ini is missing";
+  CHECK_THROWS_WITH_AS(evaluate_ablations(in), doctest::Contains(missing.c_str()), std::invalid_argument);
   fs::remove_all(root);
 }

@@ -1422,6 +1422,7 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
   in.ablations = registry.words("ablations");
   for (const auto& config : registry.words("precision_configs")) in.ablations.push_back(config + ":bf16");
   in.fan_in_pairs = registry.words("fan_in_ablations");
+  in.config_dir = directory_of(registry.path);
   for (const auto& pair : in.fan_in_pairs) in.ablations.push_back(pair);
   for (const auto& env : in.envs) {
     in.long_runs[env] = registry.words("long_runs." + env);
@@ -1441,10 +1442,19 @@ std::string choice_words(const std::string& suffix) {
   if (suffix == "scale-s") return "`--scale-states s` (new units scaled over the transitions' states s, as the authors) against all stored states";
   if (suffix == "E65") return "E = 65 (the authors' code) against E = 64 (the paper)";
   if (suffix == "bf16") return "`--precision bf16` against fp32";
-  if (std::regex_match(suffix, std::regex("fan[0-9]+")))
-    return "`--fan-in " + suffix.substr(3) + "` (a new block reads the inputs and the last " + suffix.substr(3) +
-           " units) against the full cascade";
   return suffix;
+}
+
+// A fan-in pair's choice in words, its M from the variant's configuration (CONFIG_DIR/VARIANT.ini,
+// the file its runs are made from), not from the pair's name.
+std::string fan_in_words(const ClaimInputs& in, const std::string& variant) {
+  const std::string path = in.config_dir + "/" + variant + ".ini";
+  const auto config = read_provenance(path);
+  const auto fan = config.find("fan-in");
+  if (fan == config.end())
+    throw std::invalid_argument("claims: the fan-in pair's configuration " + path + " is missing or sets no fan-in");
+  const std::string m = fan->second.substr(0, fan->second.find_first_of(" \t#"));
+  return "`--fan-in " + m + "` (a new block reads the inputs and the last " + m + " units) against the full cascade";
 }
 
 // The instruction set of a run's build, in a word (its provenance's isa).
@@ -1504,7 +1514,8 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
     c.baseline = config_of_pair(a);
     const std::string suffix = colon == std::string::npos ? "" : a.substr(colon + 1);
     c.variant = variant_of_pair(a);
-    c.choice = choice_words(suffix);
+    c.fan_in = std::find(in.fan_in_pairs.begin(), in.fan_in_pairs.end(), a) != in.fan_in_pairs.end();
+    c.choice = c.fan_in ? fan_in_words(in, c.variant) : choice_words(suffix);
     const SeedCurves base = load(in.results_dir, c.baseline, in.seeds), variant = load(in.results_dir, c.variant, in.seeds);
     if (base.size() < 2 || variant.size() < 2) {
       c.verdict = kNotRun;
@@ -1669,18 +1680,15 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
         << " \\\\\n";
   tex << "\\bottomrule\n\\end{longtable}}\n";
   // The package's choices (\ablationtable{CAPTION}) and the fan-in variant (\fanintable{CAPTION},
-  // suffix fanM): each caption inside its longtable, above the first head (a caption set before a
+  // the registry's fan_in_ablations): each caption inside its longtable, above the first head (a caption set before a
   // longtable gets a stray head above it when the table starts on a new page).
-  const auto is_fan_in = [](const AblationCheck& a) {
-    return std::regex_match(a.variant.substr(a.baseline.size() + 1), std::regex("fan[0-9]+"));
-  };
   for (const bool fan_in : {false, true}) {
     const std::string head = "\\toprule choice & configuration & final reward & final loss & final entropy & wall time per run & verdict \\\\ \\midrule";
     tex << "\\newcommand{\\" << (fan_in ? "fanintable" : "ablationtable") << "}[1]{%\n"
         << "\\begin{longtable}{@{}p{0.14\\linewidth}p{0.13\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.15\\linewidth}p{0.1\\linewidth}p{0.08\\linewidth}@{}}\n"
         << "\\caption{#1}\\\\\n" << head << "\\endfirsthead\n" << head << "\\endhead\n";
     for (const auto& a : ablations)
-      if (is_fan_in(a) == fan_in) {
+      if (a.fan_in == fan_in) {
         // A pair not run: its cells say which runs are missing (results/claims.md has the paths).
         const auto cell = [&](const std::string& text) { return a.verdict == kNotRun ? std::string("–") : latex_text(text); };
         tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << cell(a.metrics[0]) << " & "

@@ -44,6 +44,7 @@ struct AblationCheck {
   std::vector<std::string> metrics;  // one cell per metric: difference, interval, P(variant > default)
   std::string wall_time;  // each side's mean wall time per run, and their ratio where like for like
   std::string verdict;   // "makes a difference", "makes no difference at 5 seeds", "not run"
+  bool fan_in = false;   // one of the registry's fan_in_ablations (the article's own table)
 };
 
 // What the claims are checked on: the stored runs and the experiment registry's lists
@@ -68,6 +69,7 @@ struct ClaimInputs {
   int paper_epochs = 0;
   std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
   std::vector<std::string> fan_in_pairs;        // the fan-in comparisons among them (CONFIG:fanM)
+  std::string config_dir;                       // the configurations, CONFIG.ini: the registry's folder
   // The longer runs (beyond the paper, the checks L), per environment: "CONFIG:SUFFIX", the
   // paper's 1M-step full cascade CONFIG beside CONFIG-SUFFIX, its run of 300 iterations with the
   // fan-in that the registry's rule picks from fan_in_pairs.
