@@ -403,7 +403,7 @@ paper: deps
 .PHONY: check-results provenance print-train-args
 check-results: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
-	@CONFIG_DIR=$(CONFIG_DIR) tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
+	@CONFIG_DIR=$(CONFIG_DIR) RESULTS_DIR=$(RESULTS) tests/check_results.sh $(BUILD)/micarl $(if $(filter 1,$(ALL)),all,sample)
 
 # A change of structure proved to change no arithmetic on this machine, whatever its instruction
 # set: the build at BASE (default: the last commit) and the working tree's, on a fixed sample of

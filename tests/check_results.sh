@@ -3,15 +3,17 @@
 # again by this binary, into a scratch folder, and compared with what is stored, every stored
 # column but `seconds`, byte for byte: one line per run, `same` or `differs from row K`, and exit 1 on
 # any difference.
-#   tests/check_results.sh MICARL [--write-provenance | --remake] [sample | all | RESULT[:ROWS]...]
+#   [RESULTS_DIR=results] tests/check_results.sh MICARL [--write-provenance | --remake] [sample | all | RESULT[:ROWS]...]
 # `sample` (the default) is a cheap sample: every A2C run, one DQN run, MicaRL CartPole n = 10 seed 1, and the
-# first iterations of one n = 50 run (compared row by row with the stored rows); `all`: every
+# first iterations of one n = 50 run (compared row by row with the stored rows), or, when this binary's
+# instruction set made none of them, the quickest run of each kind that it made; `all`: every
 # stored run, in full (hours); RESULT:ROWS checks those files (the first ROWS rows only). A run whose provenance names another instruction set than this
 # binary's is skipped with a note: byte equality is not expected across instruction sets (the
 # compiler vectorises differently), so it proves nothing either way. --write-provenance (make
 # provenance): a run compared in full and found the same, with no provenance file beside it or one
 # that names a build with uncommitted changes, gets the re-run's, marked as such.
 set -uo pipefail
+results=${RESULTS_DIR:-results}  # where `sample` and `all` find the stored runs (make passes RESULTS)
 micarl=$1
 shift
 [[ $# -gt 0 ]] || set -- sample
@@ -169,13 +171,27 @@ elif [[ $1 == --remake ]]; then
   shift
 fi
 if [[ $1 == all ]]; then
-  while read -r result; do check "$result"; done < <(find results/runs -name 'seed*.csv' | LC_ALL=C sort)
+  while read -r result; do check "$result"; done < <(find "$results/runs" -name 'seed*.csv' | LC_ALL=C sort)
 elif [[ $1 == sample ]]; then
-  for result in results/runs/a2c-*/seed*.csv results/runs/dqn-CartPole-v1/seed1.csv \
-                results/runs/micarl-CartPole-v1-n10-eta0.1/seed1.csv; do
+  for result in "$results"/runs/a2c-*/seed*.csv "$results"/runs/dqn-CartPole-v1/seed1.csv \
+                "$results"/runs/micarl-CartPole-v1-n10-eta0.1/seed1.csv; do
     [[ -f $result ]] && check "$result"
   done
-  [[ -f results/runs/micarl-Acrobot-v1-n50-eta1/seed1.csv ]] && check results/runs/micarl-Acrobot-v1-n50-eta1/seed1.csv 10
+  [[ -f $results/runs/micarl-Acrobot-v1-n50-eta1/seed1.csv ]] && check "$results"/runs/micarl-Acrobot-v1-n50-eta1/seed1.csv 10
+  # A binary for an instruction set that made none of the sample (each one skipped) proves nothing
+  # with it: it runs instead the quickest stored run (by its provenance's wall time) that its own set
+  # made, of each kind: an algorithm (the settings record's algo) and, for MicaRL, the full cascade
+  # or a fixed fan-in (a record without a fan-in line is older than the switch: the full cascade).
+  if ((same + differ == 0)); then
+    while read -r result; do check "$result"; done < <(
+      for provenance in "$results"/runs/*/seed*.provenance "$results"/runs/sweep/*/seed*.provenance; do
+        result=${provenance%.provenance}.csv settings=${provenance%.provenance}.settings
+        [[ -f $result && -f $settings && $(target_of < "$provenance") == "$binary_target" ]] || continue
+        kind=$(awk -F= '$1 == "algo" { a = $2 } $1 == "fan-in" { f = $2 }
+                        END { print a (a == "micarl" ? (f == "" || f == "all" ? "-full" : "-fixed") : "") }' "$settings")
+        echo "$kind $(awk -F' = ' '$1 == "wall_seconds" { print $2 }' "$provenance") $result"
+      done | sort -k1,1 -k2,2g | awk '!seen[$1]++ { print $3 }')
+  fi
 else
   for spec in "$@"; do
     if [[ $spec == *:* ]]; then check "${spec%:*}" "${spec##*:}"; else check "$spec"; fi

@@ -81,6 +81,46 @@ void make_short_a2c_run(const std::string& path) {
                     " 2>/dev/null") == 0);
 }
 
+TEST_CASE("check-results' sample, on an instruction set that made none of it, runs the quickest stored run of each kind it made") {
+  const std::string root = "build/test_check_sample", a2c = root + "/runs/a2c-CartPole-v1", dqn = root + "/runs/dqn-CartPole-v1";
+  const std::string sample = "CONFIG_DIR=tests/data/short-configs RESULTS_DIR=" + root + " tests/check_results.sh build/micarl > " +
+                             root + "/out 2>&1";
+  fs::remove_all(root);
+  fs::create_directories(a2c);
+  fs::create_directories(dqn);
+  // The sample's one run here (every A2C run is in it) was made for another instruction set.
+  { std::ofstream(a2c + "/seed1.csv") << "iteration,steps\n1,10000\n"; }
+  { std::ofstream(a2c + "/seed1.provenance") << "compiler = g++ 12.2.0\nmarch = armv8-a\nisa = armv8-a+neon\n"; }
+  // Two DQN runs of this binary's instruction set outside the sample (it takes DQN seed 1 only):
+  // seed 2, quick, really made; seed 3, a copy of seed 2's files that claims a longer wall time:
+  // run again, it would differ (another seed), so it must not be the one chosen.
+  const std::string train = "build/micarl train --config tests/data/short-configs/dqn-CartPole-v1.ini --seed 2";
+  REQUIRE(run_shell(train + " --quiet --out " + dqn + "/seed2.csv 2>/dev/null") == 0);
+  REQUIRE(run_shell(train + " --print-settings > " + dqn + "/seed2.settings") == 0);
+  fs::copy_file(dqn + "/seed2.csv", dqn + "/seed3.csv");
+  fs::copy_file(dqn + "/seed2.settings", dqn + "/seed3.settings");
+  std::string provenance = read_text(dqn + "/seed2.provenance");
+  const std::size_t wall = provenance.find("\nwall_seconds = ") + 16;
+  { std::ofstream(dqn + "/seed3.provenance") << provenance.replace(wall, provenance.find('\n', wall) - wall, "9999"); }
+  CHECK(run_shell(sample) == 0);
+  std::string out = read_text(root + "/out");
+  MESSAGE(out);
+  CHECK(out.find(a2c + "/seed1.csv: skipped") != std::string::npos);
+  CHECK(out.find(dqn + "/seed2.csv: same\n") != std::string::npos);
+  CHECK(out.find("seed3") == std::string::npos);
+  CHECK(out.find("check-results: 1 same, 0 differ, 1 skipped") != std::string::npos);
+  // A sample run that this binary made: the sample is checked as it is, nothing added.
+  fs::remove(a2c + "/seed1.provenance");
+  REQUIRE(run_shell("build/micarl train --config tests/data/short-configs/a2c-CartPole-v1.ini --seed 1 --quiet --out " + a2c +
+                    "/seed1.csv 2>/dev/null") == 0);
+  CHECK(run_shell(sample) == 0);
+  out = read_text(root + "/out");
+  CHECK(out.find(a2c + "/seed1.csv: same\n") != std::string::npos);
+  CHECK(out.find("dqn-CartPole-v1") == std::string::npos);
+  CHECK(out.find("check-results: 1 same, 0 differ, 0 skipped") != std::string::npos);
+  fs::remove_all(root);
+}
+
 TEST_CASE("make provenance's check writes a provenance file only for a run that comes back the same") {
   const std::string dir = "build/test_write_provenance/runs/a2c-CartPole-v1";
   const std::string stored = "build/test_write_provenance/source";  // a whole run by this binary
