@@ -1,5 +1,7 @@
-// `train --estimate-seconds`: a run's wall time on one core of the machine of
-// REPRODUCE.md, which `make slurm` turns into a time limit, against the times measured there.
+// `train --estimate-seconds`: a run's wall time on one core of the AVX-512 machine that made most
+// stored runs, which `make slurm` turns into a time limit, against the timings of runs alone
+// there that the model was calibrated on (an earlier session's readings: no log of them is
+// stored; the stored runs' provenance has their wall times under load).
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -23,7 +25,7 @@ double estimate(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("the estimates match the measured runs of REPRODUCE.md") {
+TEST_CASE("the estimates match the timings the cost model was calibrated on") {
   // Alone on the machine: CartPole n = 10 31 s, Acrobot n = 50 547 s, Acrobot n = 50 with one
   // environment copy 909 s; the stored DQN runs 89 to 168 s, A2C 2 to 3 s.
   CHECK(estimate("--config configs/micarl-CartPole-v1-n10-eta0.1.ini") == doctest::Approx(31).epsilon(0.1));
