@@ -554,6 +554,19 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   CHECK(find(checks, "fan10-long: does not fall back").verdict == "holds");
   // The summary counts the paper's checks apart from these.
   CHECK(verdict_summary(checks).find(". Beyond the paper, the longer runs (L): ") != std::string::npos);
+  // Each count's verb agrees with it: one holds, two are inconclusive.
+  std::vector<ClaimCheck> few(4);
+  for (auto& c : few) c.claim = "L";
+  few[0].verdict = "holds";
+  few[1].verdict = few[2].verdict = "inconclusive at 5 seeds (provisional: 4 of 5 seeds)";
+  few[3].verdict = "not run";
+  CHECK(verdict_summary(few).find("the longer runs (L): 1 holds, 0 do not hold, 2 are inconclusive, 1 not run; "
+                                  "2 of these verdicts are provisional") != std::string::npos);
+  few[2].verdict = "does not hold";
+  few[0].claim = "C1";
+  CHECK(verdict_summary(few).find("At seeds 1-5 (the paper's): 1 check holds, 0 do not hold") != std::string::npos);
+  CHECK(verdict_summary(few).find("(L): 0 hold, 1 does not hold, 1 is inconclusive, 1 not run; 1 of these verdicts is provisional") !=
+        std::string::npos);
 
   // A longer run whose fan-in is not the rule's: one block where the rule picks four.
   write_long(root, acrobot + "-fan200-long", "Acrobot-v1", 50, "50", 300, constant(-70), constant(1.0));

@@ -1547,7 +1547,9 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
 namespace {
 
 // "N hold, N do not hold, N are inconclusive, N not run" of one column of verdicts.
-std::string verdict_counts(const std::vector<std::string>& verdicts, const std::string& noun) {
+// "30 checks hold, 1 does not hold, ...": each count with its verb in number (with_noun: the
+// first names the checks).
+std::string verdict_counts(const std::vector<std::string>& verdicts, bool with_noun) {
   int holds = 0, fails = 0, inconclusive = 0, not_run = 0, provisional = 0;
   for (const auto& v : verdicts) {
     if (v.find("provisional") != std::string::npos) ++provisional;
@@ -1560,9 +1562,15 @@ std::string verdict_counts(const std::vector<std::string>& verdicts, const std::
     else
       ++not_run;
   }
-  std::string s = std::to_string(holds) + noun + " hold, " + std::to_string(fails) + " do not hold, " +
-                  std::to_string(inconclusive) + " are inconclusive, " + std::to_string(not_run) + " not run";
-  if (provisional) s += "; " + std::to_string(provisional) + " of these verdicts are provisional (some seeds still missing)";
+  const auto counted = [](int k, const std::string& one, const std::string& many) {
+    return std::to_string(k) + " " + (k == 1 ? one : many);
+  };
+  std::string s = counted(holds, with_noun ? "check holds" : "holds", with_noun ? "checks hold" : "hold") + ", " +
+                  counted(fails, "does not hold", "do not hold") + ", " +
+                  counted(inconclusive, "is inconclusive", "are inconclusive") + ", " + std::to_string(not_run) + " not run";
+  if (provisional)
+    s += "; " + counted(provisional, "of these verdicts is provisional", "of these verdicts are provisional") +
+         " (some seeds still missing)";
   return s;
 }
 
@@ -1579,9 +1587,9 @@ std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
     five.push_back(c.verdict);
     if (c.verdict10.rfind("as at seeds 1-5", 0) != 0) ten.push_back(c.verdict10);  // the grid: one seed, counted once
   }
-  std::string s = "At seeds 1-5 (the paper's): " + verdict_counts(five, " checks") + ". At seeds 1-10 (the " +
-                  std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, "");
-  if (!longer.empty()) s += ". Beyond the paper, the longer runs (L): " + verdict_counts(longer, "");
+  std::string s = "At seeds 1-5 (the paper's): " + verdict_counts(five, true) + ". At seeds 1-10 (the " +
+                  std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, false);
+  if (!longer.empty()) s += ". Beyond the paper, the longer runs (L): " + verdict_counts(longer, false);
   return s;
 }
 
