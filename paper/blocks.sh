@@ -35,7 +35,8 @@ Cthree;C3;.;0
 Cfour;C4;.;0
 Cfive;C5;.;0
 Csix;C6;.;0
-A;A;.;1'
+A;A;.;1
+L;L;.;0'
 while IFS= read -r sel; do
   IFS=';' read -r name claim regex keep <<< "$sel"
   awk -v name="$name" -v claim="$claim" -v regex="$regex" -v keep="$keep" '
