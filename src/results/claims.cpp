@@ -1118,18 +1118,14 @@ std::string variant_of_pair(const std::string& pair) {
 // record already: it is not read, so that a verdict never rests on a run not stored.)
 std::map<std::string, std::string> run_settings(const std::string& results_dir, const std::string& config,
                                                 const std::vector<int>& seeds) {
-  std::map<std::string, std::string> settings;
   for (int seed : seeds) {
     const std::string stem = results_dir + "/runs/" + config + "/seed" + std::to_string(seed);
-    std::ifstream f(stem + ".settings");
-    if (!f || !file_exists(stem + ".csv")) continue;
-    for (std::string line; std::getline(f, line);) {
-      const auto eq = line.find('=');
-      if (!line.empty() && line[0] != '#' && eq != std::string::npos) settings[line.substr(0, eq)] = line.substr(eq + 1);
-    }
-    return settings;
+    if (!file_exists(stem + ".csv")) continue;
+    // The same key=value lines as a provenance file, read by its reader (empty when missing).
+    auto settings = read_provenance(stem + ".settings");
+    if (!settings.empty()) return settings;
   }
-  return settings;
+  return {};
 }
 
 // A run's fan-in in blocks of its n (0: the full cascade, or no record), from its settings.
