@@ -543,6 +543,20 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   CHECK(learns.measured.find("seed 1 from iteration 151") != std::string::npos);
   CHECK(learns.measured.find("at 1M steps (rows 91-100) 0 of 5; the 1M-step full cascade 0 of 5") != std::string::npos);
   CHECK(find(checks, "fan10-long: its fan-in is the rule").verdict == "not run");
+  // MountainCar at n = 10 has no comparison of its own: it takes n = 50's, counted in blocks
+  // (one block of 10 units holds, four blocks of 10 units do not).
+  const std::string mc10 = "micarl-MountainCar-v0-n10-eta0.1";
+  write_long(root, mc10, "MountainCar-v0", 10, "all", 100, constant(-200), constant(0.1));
+  write_long(root, mc10 + "-fan10-long", "MountainCar-v0", 10, "10", 300, constant(-200), constant(0.1));
+  write_long(root, mc10 + "-fan40-long", "MountainCar-v0", 10, "40", 300, constant(-200), constant(0.1));
+  in.long_runs["MountainCar-v0"] = {mc + ":fan50-long", mc10 + ":fan10-long", mc10 + ":fan40-long"};
+  checks = evaluate_claims(in);
+  const ClaimCheck& mc10_rule = find(checks, "MountainCar micarl-MountainCar-v0-n10-eta0.1-fan10-long: its fan-in is the rule");
+  CHECK(mc10_rule.verdict == "holds");
+  CHECK(mc10_rule.measured.find("one block (" + mc + ":fan50) makes no difference") != std::string::npos);
+  CHECK(find(checks, "MountainCar micarl-MountainCar-v0-n10-eta0.1-fan40-long: its fan-in is the rule").verdict == "does not hold");
+  in.long_runs["MountainCar-v0"] = {mc + ":fan50-long"};
+  checks = evaluate_claims(in);
   // A run in progress has its settings record before its results: it is not read.
   write_long(root, acrobot + "-fan50-long", "Acrobot-v1", 50, "50", 300, constant(-70), constant(1.0));
   for (int seed = 1; seed <= 5; ++seed) fs::remove(root + "/runs/" + acrobot + "-fan50-long/seed" + std::to_string(seed) + ".csv");
