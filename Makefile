@@ -51,7 +51,7 @@ all: deps
 help:
 	@echo "make               build build/micarl (installs missing Debian packages first)"
 	@echo "make test          build and run the test suite (doctest)"
-	@echo "make test-portable the numerical tests on the portable (non-AVX-512) kernels, in build-portable/"
+	@echo "make test-portable the numerical tests on the portable (non-AVX-512) kernels (build-portable/, or build/tests where the build has no AVX-512)"
 	@echo "make bench         single-thread speed figures, one 'bench: NAME VALUE UNIT' line each"
 	@echo "make bench-log     the same stored as results/bench/bench-ISA.log with its provenance (REPRODUCE.md's bench blocks)"
 	@echo "make reproduce     every run of the paper (JOBS=$(shell nproc) at once), then every figure"
@@ -144,9 +144,23 @@ PORTABLE_TESTS := kernels kernels_bf16 micarl fan_in optimizers
 PORTABLE_TEST_OBJ := $(patsubst %,$(BUILD)/obj/tests/test_%.o,main $(PORTABLE_TESTS))
 $(BUILD)/tests-portable: $(PORTABLE_TEST_OBJ) $(LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
+# Where the default build's flags give no AVX-512 (the compiler's own __AVX512F__), that build has
+# the portable kernels already: test-portable then runs those suites of $(BUILD)/tests (doctest's
+# --source-file) instead of compiling every source a second time for the same code.
+comma := ,
+space := $(subst ,, )
+PORTABLE_FILTER := $(subst $(space),$(comma),$(strip $(PORTABLE_TESTS:%=*/test_%.cpp)))
 test-portable: deps
-	@$(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests-portable
-	@set -o pipefail; build-portable/tests-portable | tee build-portable/tests.log; status=$$?; \
+	@set -o pipefail; \
+	if $(CXX) $(CPPFLAGS) $(CXXFLAGS) -dM -E -x c++ /dev/null | grep -q '__AVX512F__'; then \
+	  $(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests-portable || exit 2; \
+	  run=build-portable/tests-portable; \
+	else \
+	  echo "test-portable: this build has no AVX-512 (-march=$(ARCH)), so $(BUILD)/tests has the portable kernels: its suites $(PORTABLE_TESTS)"; \
+	  $(MAKE) --no-print-directory -j$(JOBS) $(BUILD)/tests || exit 2; \
+	  run="$(BUILD)/tests --source-file=$(PORTABLE_FILTER)"; \
+	fi; \
+	mkdir -p build-portable; $$run | tee build-portable/tests.log; status=$$?; \
 	  awk '/test cases:/ { for (i = 1; i <= NF; i++) { if ($$i == "passed") p = $$(i-1); if ($$i == "failed") f = $$(i-1) } } \
 	       END { printf "portable kernels: %d passed, %d failed\n", p, f }' build-portable/tests.log; exit $$status
 
