@@ -1108,10 +1108,11 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
 
 // "CONFIG:SUFFIX" (an ablation, a fan-in pair, a longer run): CONFIG and its variant CONFIG-SUFFIX.
 std::string config_of_pair(const std::string& pair) { return pair.substr(0, pair.find(':')); }
-std::string variant_of_pair(const std::string& pair) {
+std::string suffix_of_pair(const std::string& pair) {
   const auto colon = pair.find(':');
-  return colon == std::string::npos ? pair + "-" : pair.substr(0, colon) + "-" + pair.substr(colon + 1);
+  return colon == std::string::npos ? "" : pair.substr(colon + 1);
 }
+std::string variant_of_pair(const std::string& pair) { return config_of_pair(pair) + "-" + suffix_of_pair(pair); }
 
 // A stored run's own record of its settings (RESULTS/runs/CONFIG/seedK.settings, key=value lines):
 // the first stored seed's; empty when no seed is stored with one. (A run in progress has its
@@ -1505,13 +1506,11 @@ std::string wall_time_cell(const std::string& results_dir, const std::string& ba
 std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& in) {
   std::vector<AblationCheck> out;
   for (const auto& a : in.ablations) {
-    const auto colon = a.find(':');
     AblationCheck c;
     c.baseline = config_of_pair(a);
-    const std::string suffix = colon == std::string::npos ? "" : a.substr(colon + 1);
     c.variant = variant_of_pair(a);
     c.fan_in = std::find(in.fan_in_pairs.begin(), in.fan_in_pairs.end(), a) != in.fan_in_pairs.end();
-    c.choice = c.fan_in ? fan_in_words(in, c.variant) : choice_words(suffix);
+    c.choice = c.fan_in ? fan_in_words(in, c.variant) : choice_words(suffix_of_pair(a));
     const SeedCurves base = load(in.results_dir, c.baseline, in.seeds), variant = load(in.results_dir, c.variant, in.seeds);
     if (base.size() < 2 || variant.size() < 2) {
       c.verdict = kNotRun;
