@@ -347,7 +347,13 @@ TEST_CASE("against the authors' code: seeds that learn MountainCar compared by N
   CHECK(c.measured.find("difference of shares 1, 95% Newcombe") == 0);
   CHECK(c.measured.find("ours 5 of 5 (seed 1 from iteration 40, seed 2 from iteration 40") != std::string::npos);
   CHECK(c.measured.find("theirs 0 of 5 (seed 1 not, seed 11 not, seed 100 not, seed 1001 not, seed 2999 not)") != std::string::npos);
-  CHECK(c.measured.find("1 more of theirs in progress") != std::string::npos);
+  CHECK(c.measured.find("; 1 more of theirs in progress, not counted: seed 7 (a checkpoint)") != std::string::npos);
+  // A run in progress that keeps its rows so far is quoted with them, and still not counted.
+  std::ofstream(theirs + "/seed7.progress") << "iterations_reached = 2\nreward = -200 -150\n";
+  CHECK(find(evaluate_claims(inputs(root)), what).measured.find(
+            "theirs 0 of 5 (seed 1 not, seed 11 not, seed 100 not, seed 1001 not, seed 2999 not); 1 more of theirs in "
+            "progress, not counted: seed 7 at iteration 2 (reward -150 at its last row, above -190 from iteration 2)") !=
+        std::string::npos);
   // Two of theirs learn: 5 of 5 against 2 of 5 is not decided either way.
   write_theirs(1, -120);
   write_theirs(11, -130);

@@ -353,8 +353,32 @@ TEST_CASE("authors-runs: each configuration of their runs, its settings from the
         << " (sum of the iterations' seconds column)\ncpu_seconds = 540 (this process's CPU time)\n";
   }
   std::ofstream(dir + "/seed100.checkpoint") << "x";
-  CHECK(render() == head + "| `authors-MountainCar-v0-n10-eta1` | `MountainCar-v0`, n = 10, eta = 1 | 1, 11 | 40 | 1: -200; 11: -150 | "
-                           "1: never; 11: 30 | 60.0 min (10.0 min–110.0 min) | 9.0 min (9.0 min–9.0 min) | 1 seed (a checkpoint) |\n");
+  const std::string stored = "| `authors-MountainCar-v0-n10-eta1` | `MountainCar-v0`, n = 10, eta = 1 | 1, 11 | 40 | 1: -200; 11: -150 | "
+                             "1: never; 11: 30 | 60.0 min (10.0 min–110.0 min) | 9.0 min (9.0 min–9.0 min) | ";
+  CHECK(render() == head + stored + "seed 100 (a checkpoint) |\n");
+  // A checkpoint with its run so far (the harness's seedK.progress): the iteration reached, the
+  // last reward and, for MountainCar, the first iteration above -190; a checkpoint alone in its
+  // folder gives the settings from its progress file.
+  std::ofstream(dir + "/seed100.progress") << "env_id = MountainCar-v0\niterations_reached = 3\nreward = -200 -180 -199\n";
+  std::ofstream(dir + "/seed7.checkpoint") << "x";
+  std::ofstream(dir + "/seed7.progress") << "iterations_reached = 2\nreward = -200 -200\n";
+  CHECK(render() == head + stored +
+                        "seed 7 at iteration 2 (reward -200 at its last row, never above -190 so far); seed 100 at iteration 3 "
+                        "(reward -199 at its last row, above -190 from iteration 2) |\n");
+  const std::string alone = root + "/authors/authors-MountainCar-v0-n50-eta0.1";
+  fs::create_directories(alone);
+  std::ofstream(alone + "/seed1.checkpoint") << "x";
+  std::ofstream(alone + "/seed1.progress")
+      << "env_id = MountainCar-v0\nnb_add_neurone_per_iter = 50\neta = 0.1\niterations_reached = 1\nreward = nan\n";
+  CHECK(render() == head + stored +
+                        "seed 7 at iteration 2 (reward -200 at its last row, never above -190 so far); seed 100 at iteration 3 "
+                        "(reward -199 at its last row, above -190 from iteration 2) |\n"
+                        "| `authors-MountainCar-v0-n50-eta0.1` | `MountainCar-v0`, n = 50, eta = 0.1 | 0 | – | – | – | – | – | "
+                        "seed 1 at iteration 1 (reward nan at its last row, never above -190 so far) |\n");
+  std::ofstream(alone + "/seed1.progress") << "iterations_reached = 2\nreward = -200\n";  // a damaged progress file
+  CHECK_THROWS_WITH_AS(render(), (alone + "/seed1.progress: its reward list does not have iterations_reached numbers").c_str(),
+                       ResultsFileError);
+  fs::remove_all(alone);
   std::ofstream(dir + "/seed1.provenance") << "eta = 1\n";  // no env_id: a damaged provenance is an error, not a row
   CHECK_THROWS_WITH_AS(render(), (dir + "/seed1.provenance: no env_id").c_str(), ResultsFileError);
   fs::remove_all(root);

@@ -29,8 +29,8 @@ saved counters, and the first `rollouts()` call restores the environment, the ep
 replay memory (filled into their `data` dict in place) and the random streams.
 
 Files: OUT (the CSV; written only when the run is complete, by rename), OUT with .provenance,
-OUT with .checkpoint (during the run; removed at the end) and .lock. Every write is a temporary
-file, fsync, rename.
+OUT with .checkpoint and .progress (during the run, removed at the end: the network and streams,
+and the rows so far in OUT's columns) and .lock. Every write is a temporary file, fsync, rename.
 """
 import argparse
 import contextlib
@@ -200,6 +200,7 @@ def main(argv):
     torch.set_num_threads(1)
 
     ckpt_path, prov_path, lock_path = base + ".checkpoint", base + ".provenance", base + ".lock"
+    progress_path = base + ".progress"
     their_sha = sha256_files([os.path.join(code, f) for f in THEIR_FILES], code)
     stack = f"torch {torch.__version__}, numpy {np.__version__}, blas: {blas_library()}"
     tag = settings_tag(a, their_sha, stack)
@@ -371,6 +372,10 @@ def main(argv):
         buf = io.BytesIO()
         torch.save(ckpt, buf)
         atomic_write(ckpt_path, buf.getvalue())
+        # The run so far, readable without torch (the report's "in progress" column): key = value
+        # lines, the settings and each logged column as a list; not a .csv, so that nothing takes
+        # a run in progress for a stored one.
+        atomic_write(progress_path, progress_text(a, state["rows"]).encode())
         print(f"authors-run: {a.out}: iteration {it}/{a.iterations} done in {seconds:.1f} s ({cpu_seconds:.1f} s CPU) "
               f"(reward {row['reward']:.4g}, hidden {row['hidden']}); checkpoint written, "
               + ("an episode in progress" if sampler.last_transition is not None and not bool(sampler.last_transition[3])
@@ -462,19 +467,30 @@ def now():
     return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
+def progress_text(a, rows):
+    """A run in progress: its settings, the iterations reached and its logged columns so far."""
+    lines = [f"env_id = {a.env}", f"nb_add_neurone_per_iter = {a.n}", f"eta = {a.eta!r}", f"seed = {a.seed}",
+             f"iterations = {a.iterations}", f"iterations_reached = {len(rows)}"]
+    lines += [f"{k} = " + " ".join(fmt(r[k]) for r in rows) for k in ("reward", "loss", "entropy", "seconds")]
+    return "\n".join(lines) + "\n"
+
+
+def rows_csv(rows):
+    """The logged rows in this package's CSV schema (HEADER)."""
+    lines = [HEADER]
+    for r in rows:
+        lines.append(",".join([str(r["iteration"]), str(r["steps"]), fmt(r["reward"]), "nan", fmt(r["loss"]),
+                               fmt(r["entropy"]), fmt(r["kl"]), str(r["hidden"]), f"{r['seconds']:.3f}"]))
+    return "\n".join(lines) + "\n"
+
+
 def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
     import numpy as np
     import pandas
     import torch
     rows = state["rows"][:a.iterations]
-    lines = [HEADER]
-    non_finite = 0
-    for r in rows:
-        vals = [str(r["iteration"]), str(r["steps"]), fmt(r["reward"]), "nan", fmt(r["loss"]), fmt(r["entropy"]),
-                fmt(r["kl"]), str(r["hidden"]), f"{r['seconds']:.3f}"]
-        non_finite += sum(1 for k in ("loss", "entropy", "kl") if not math.isfinite(r[k]))
-        lines.append(",".join(vals))
-    csv = "\n".join(lines) + "\n"
+    csv = rows_csv(rows)
+    non_finite = sum(1 for r in rows for k in ("loss", "entropy", "kl") if not math.isfinite(r[k]))
     procs = state["processes"]
     shas = sorted({p["harness_sha256"] for p in procs})
     no_return = [r["iteration"] for r in rows if not math.isfinite(r["reward"])]
@@ -545,7 +561,7 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
     text = "".join(f"{k} = {v}\n" for k, v in prov)
     atomic_write(prov_path, text.encode())
     atomic_write(out, csv.encode())
-    for p in (ckpt_path, os.path.splitext(ckpt_path)[0] + ".lock"):
+    for p in (ckpt_path, os.path.splitext(ckpt_path)[0] + ".lock", os.path.splitext(ckpt_path)[0] + ".progress"):
         with contextlib.suppress(FileNotFoundError):
             os.remove(p)
     fsync_dir(out)

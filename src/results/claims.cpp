@@ -988,14 +988,41 @@ void add_c6(std::vector<Check>& t, const ClaimInputs& in) {
 
 // ---- A, the authors' own code against this package --------------------------------------------
 
+}  // namespace
+
+std::string runs_in_progress_words(const std::vector<RunInProgress>& runs, bool mountain_car) {
+  std::string text;
+  for (const auto& run : runs) {
+    text += (text.empty() ? "" : "; ") + std::string("seed ") + std::to_string(run.seed);
+    const auto rewards = run.column("reward");
+    if (rewards.empty()) {
+      text += " (a checkpoint)";
+      continue;
+    }
+    text += " at iteration " + std::to_string(rewards.size()) + " (reward " + fmt(rewards.back()) + " at its last row";
+    if (mountain_car) {
+      const auto first = std::find_if(rewards.begin(), rewards.end(), [](double r) { return r > kMountainCarLearnsAbove; });
+      text += first != rewards.end() ? ", above -190 from iteration " + std::to_string(first - rewards.begin() + 1)
+                                     : ", never above -190 so far";
+    }
+    text += ")";
+  }
+  return text;
+}
+
+namespace {
+
 // Their runs (`make authors-runs`): results/authors/authors-ENV-nN-etaETA/seedK.csv, the seeds of
-// their own grid, whichever are stored. `in_progress`: the seeds with only a checkpoint so far.
+// their own grid, whichever are stored. `in_progress`: the seeds with only a checkpoint so far
+// (never counted in a verdict; their rows so far are quoted).
 struct AuthorsRuns {
+  std::string env;  // Gymnasium's id
   SeedCurves curves;
-  int in_progress = 0;
+  std::vector<RunInProgress> in_progress;
 };
 AuthorsRuns load_authors(const std::string& results_dir, const std::string& env, int n, const std::string& eta) {
   AuthorsRuns a;
+  a.env = env;
   const std::string dir = results_dir + "/authors/authors-" + env + "-n" + std::to_string(n) + "-eta" + eta;
   a.curves.config = dir;
   if (std::filesystem::is_directory(dir)) {
@@ -1004,13 +1031,15 @@ AuthorsRuns load_authors(const std::string& results_dir, const std::string& env,
       a.curves.seed_ids.push_back(seed);
     }
   }
-  a.in_progress = checkpoints_in(dir);
+  a.in_progress = runs_in_progress(dir);
   a.curves.wanted = a.curves.seeds.size();
   if (a.curves.seeds.size() < 2) a.curves.missing = dir + "/seedK.csv (make authors-runs)";
   return a;
 }
 std::string in_progress_words(const AuthorsRuns& a) {
-  return a.in_progress ? "; " + std::to_string(a.in_progress) + " more of theirs in progress (a checkpoint)" : "";
+  if (a.in_progress.empty()) return "";
+  return "; " + std::to_string(a.in_progress.size()) + " more of theirs in progress, not counted: " +
+         runs_in_progress_words(a.in_progress, a.env == "MountainCar-v0");
 }
 
 // A MountainCar seed learns when its final reward is above kMountainCarLearnsAbove (as C3); the
@@ -1087,6 +1116,7 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
                "(ours - theirs) / |theirs| of the final training reward (mean of the last 10 rows) within +-10%",
                between(-0.1, 0.1), [](Runs& r) {
                  AuthorsRuns theirs;
+                 theirs.env = "CartPole-v1";
                  theirs.curves.config = anchors_dir_of(r.inputs()) + "/authors-code";
                  theirs.curves.seeds = authors_cartpole_runs(anchors_dir_of(r.inputs()));
                  theirs.curves.wanted = theirs.curves.seeds.size();

@@ -88,6 +88,10 @@ std::string anchors_dir_of(const ClaimInputs& inputs);
 // stored as ANCHORS/authors-code/authors-cartpole-n10-eta0.1-seedK.csv (K = 1..10), in seed
 // order; a malformed file is a ResultsFileError naming it.
 std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir);
+// Runs in progress, in words, for the report: "seed 100 at iteration 45 (reward -200 at its last
+// row, never above -190 so far)" (MOUNTAIN_CAR: the first iteration above -190, as C3 counts a
+// seed that learns), "seed 7 (a checkpoint)" for one whose rows so far are not kept.
+std::string runs_in_progress_words(const std::vector<RunInProgress>& runs, bool mountain_car);
 
 // "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);

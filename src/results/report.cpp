@@ -426,11 +426,19 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
       if (const auto w = leading_seconds(prov, "wall_seconds")) wall.push_back(*w);
       if (const auto c = leading_seconds(prov, "cpu_seconds")) cpu.push_back(*c);
     }
-    const int in_progress = checkpoints_in(dir.string());
+    const auto in_progress = runs_in_progress(dir.string());
+    // No seed stored yet: the settings of a run in progress that keeps them.
+    for (const auto& run : in_progress)
+      if (settings == kMissing && run.progress.count("env_id") && run.progress.count("nb_add_neurone_per_iter") &&
+          run.progress.count("eta")) {
+        const std::string env = run.progress.at("env_id");
+        settings = "`" + env + "`, n = " + run.progress.at("nb_add_neurone_per_iter") + ", eta = " + run.progress.at("eta");
+        mountain_car = env == "MountainCar-v0";
+      }
     md += row({"`" + dir.filename().string() + "`", settings, seeds.empty() ? "0" : joined(seeds, ", "), iterations,
                finals.empty() ? kMissing : joined(finals, "; "),
-               mountain_car ? joined(first_learning, "; ") : kMissing, time_cells(wall)[0], time_cells(cpu)[0],
-               in_progress ? std::to_string(in_progress) + (in_progress == 1 ? " seed" : " seeds") + " (a checkpoint)" : kMissing});
+               mountain_car && !first_learning.empty() ? joined(first_learning, "; ") : kMissing, time_cells(wall)[0], time_cells(cpu)[0],
+               in_progress.empty() ? kMissing : runs_in_progress_words(in_progress, mountain_car)});
   }
   return md;
 }

@@ -19,6 +19,7 @@
 
 #include "common/input_checks.hpp"
 #include "io/output_file.hpp"
+#include "io/provenance.hpp"
 #include "io/run_log.hpp"
 
 namespace micarl {
@@ -259,8 +260,10 @@ int checkpoints_in(const std::string& dir) {
   return n;
 }
 
-std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir) {
-  static const std::regex seed_file("seed([0-9]+)\\.csv");
+namespace {
+// The seedK.EXTENSION files directly in DIR, as (K, path), in seed order.
+std::vector<std::pair<int, std::string>> seed_files_with(const std::string& dir, const std::string& extension) {
+  const std::regex seed_file("seed([0-9]+)\\" + extension);
   std::vector<std::pair<int, std::string>> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     std::smatch m;
@@ -269,6 +272,39 @@ std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir) {
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+}  // namespace
+
+std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir) { return seed_files_with(dir, ".csv"); }
+
+std::vector<double> RunInProgress::column(const std::string& name) const {
+  std::vector<double> values;
+  const auto it = progress.find(name);
+  if (it == progress.end()) return values;
+  std::istringstream words(it->second);
+  for (std::string word; words >> word;) {
+    char* end = nullptr;
+    const double x = std::strtod(word.c_str(), &end);
+    values.push_back(*end == '\0' ? x : std::numeric_limits<double>::quiet_NaN());
+  }
+  return values;
+}
+
+std::vector<RunInProgress> runs_in_progress(const std::string& dir) {
+  std::vector<RunInProgress> runs;
+  if (!std::filesystem::is_directory(dir)) return runs;
+  for (const auto& [seed, checkpoint] : seed_files_with(dir, ".checkpoint")) {
+    RunInProgress run{seed, {}};
+    const std::string progress = dir + "/seed" + std::to_string(seed) + ".progress";
+    if (std::filesystem::is_regular_file(progress)) {
+      run.progress = read_provenance(progress);
+      const auto reached = run.progress.find("iterations_reached");
+      if (reached == run.progress.end() || run.column("reward").size() != std::strtoul(reached->second.c_str(), nullptr, 10))
+        throw ResultsFileError(progress + ": its reward list does not have iterations_reached numbers");
+    }
+    runs.push_back(std::move(run));
+  }
+  return runs;
 }
 
 std::map<std::string, std::vector<std::pair<int, std::string>>> stored_configurations(const std::string& runs_dir) {

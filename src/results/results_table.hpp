@@ -68,6 +68,16 @@ long first_row_above(const ResultsTable& run, const std::string& column, double 
 std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir);
 // How many runs in DIR are in progress: the .checkpoint files directly in it (0 if DIR is none).
 int checkpoints_in(const std::string& dir);
+// The runs in progress in DIR (its seedK.checkpoint files; none if DIR is none), in seed order,
+// each with what its writer keeps beside the checkpoint, if it does (the authors' harness:
+// seedK.progress, key = value lines: its settings, iterations_reached, and each logged column
+// so far as a list of numbers). A malformed progress file is a ResultsFileError naming it.
+struct RunInProgress {
+  int seed = 0;
+  std::map<std::string, std::string> progress;  // empty: none kept
+  std::vector<double> column(const std::string& name) const;  // a logged column so far; none: empty
+};
+std::vector<RunInProgress> runs_in_progress(const std::string& dir);
 // Every configuration under RUNS_DIR: a directory holding seedK.csv files (the sweep's are one
 // level deeper), named by its path below RUNS_DIR, with its runs in seed order. Throws
 // std::invalid_argument when RUNS_DIR is not a directory.

@@ -153,8 +153,8 @@ def run_tests(code, gym, tmp):
     text = open(ref[:-4] + ".provenance").read()
     check("the provenance names the third-party folders by variable, not by where they are here",
           code not in text and gym not in text and "$AUTHORS_CODE" in text, text[-400:])
-    check("no checkpoint or lock is left beside a finished run",
-          not os.path.exists(j("ref", "seed1.checkpoint")) and not os.path.exists(j("ref", "seed1.lock")))
+    check("no checkpoint, progress file or lock is left beside a finished run",
+          not any(os.path.exists(j("ref", "seed1" + x)) for x in (".checkpoint", ".progress", ".lock")))
 
     # 2. Stopped after iteration 1, resumed by the same command.
     out = j("stop", "seed1.csv")
@@ -165,6 +165,11 @@ def run_tests(code, gym, tmp):
           and not os.path.exists(j("stop", "seed1.provenance")), f"exit {rc}")
     check("the checkpoint of iteration 1 falls in the middle of an episode (the resumed episode is exercised)",
           "iteration 1/3 done" in first and "an episode in progress" in first.split("iteration 1/3 done")[1].split("\n")[0])
+    progress = j("stop", "seed1.progress")
+    kv = dict(l.split(" = ", 1) for l in open(progress).read().splitlines()) if os.path.exists(progress) else {}
+    check("beside the checkpoint, the run so far (.progress): its settings, 1 iteration of 3, the reward of the stored run's row 1",
+          kv.get("env_id") == "CartPole-v1" and kv.get("iterations_reached") == "1" and kv.get("iterations") == "3"
+          and kv.get("reward", "").split() == [ref_rows[1].split(",")[2]], f"{kv} vs {ref_rows[:2]}")
     saved = j("checkpoint-of-iteration-1")
     if os.path.exists(j("stop", "seed1.checkpoint")):
         shutil.copyfile(j("stop", "seed1.checkpoint"), saved)
