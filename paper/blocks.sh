@@ -11,6 +11,8 @@
 #                    is missing)
 #   \finals{NAME}{CAPTION}    final values of a list of configurations (results/final.csv, final_seeds.csv)
 #   \ini{CONFIG}{KEY} the value of KEY in configs/CONFIG.ini
+#   \learns{ours|theirs}{SETTING} how many seeds learn MountainCar, as the rows A count them;
+#                    \inprogress{SETTING} their runs still in progress there
 #   \costall, \costnote  the "all" row of the cost table and the line under it
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
@@ -68,6 +70,29 @@ while IFS= read -r sel; do
     }' "$claims"
 done <<< "$selections"
 echo '\newcommand{\verdicts}[2]{\csname verdicts:#1\endcsname{#2}}'
+
+# --- Seeds that learn MountainCar, theirs and ours, as the rows A measure them -------------------
+# \learns{ours|theirs}{SETTING}: "2 of 3" (SETTING: n10-eta1, n10-eta5, n50-eta0.1, n50-eta0.1-envs1,
+# from the row's statement); "none stored" while the row is not run. \inprogress{SETTING}: their
+# runs in progress there as the row quotes them ("seed 100 at iteration 45 (...)"), or "none".
+awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
+     inside && /^\\bottomrule/ { inside = 0 }
+     inside && /^A & MountainCar n = / {
+       n = split($0, f, / & /)
+       if (!match(f[2], /n = [0-9]+, eta = [0-9.]+/)) next
+       s = substr(f[2], RSTART, RLENGTH); gsub(/[ ,=]/, "", s); sub(/eta/, "-eta", s)
+       if (f[2] ~ /envs 1/) s = s "-envs1"
+       for (w = 1; w <= 2; ++w) {
+         who = w == 1 ? "ours" : "theirs"
+         value = match(f[4], who " [0-9]+ of [0-9]+") ? substr(f[4], RSTART + length(who) + 1, RLENGTH - length(who) - 1) \
+                                                     : who == "ours" ? "not compared yet" : "none stored"
+         printf "\\expandafter\\def\\csname learns:%s:%s\\endcsname{%s}\n", who, s, value
+       }
+       progress = match(f[4], /in progress, not counted: .*/) ? substr(f[4], RSTART + 26) : "none"
+       printf "\\expandafter\\def\\csname inprogress:%s\\endcsname{%s}\n", s, progress
+     }' "$claims"
+echo '\newcommand{\inprogress}[1]{\ifcsname inprogress:#1\endcsname\csname inprogress:#1\endcsname\else\textbf{??}\fi}'
+echo '\newcommand{\learns}[2]{\ifcsname learns:#1:#2\endcsname\csname learns:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\notrun}[1]{\csname notrun:#1\endcsname}'
 
 # --- Final values: NAME and its configurations ---------------------------------------------------
