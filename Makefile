@@ -60,7 +60,8 @@ help:
 	@echo "make figure-zoom   figures/zoom.png (paper Fig. 3); also figure-4env (Fig. 4), figure-n (Fig. 5),"
 	@echo "                   figure-final (each seed's final reward, IQM and interval), figure-seeds (each seed's"
 	@echo "                   curve, FIGURE_SEEDS=10 for ten), figure-grid (the grid's heatmaps), figure-cost (seconds per"
-	@echo "                   iteration, full cascade against --fan-in), figure-long (the longer runs); BAND=ci shades the interval"
+	@echo "                   iteration, full cascade against --fan-in), figure-long (the longer runs),"
+	@echo "                   figure-authors (each seed of the authors' code against ours); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 4 (120 runs, one seed each; 12 copied from make runs), for claim C5"
 	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
@@ -357,7 +358,7 @@ check-report: deps
 # BAND=ci shades the 95% t interval of the mean instead of the paper's +-1 std, into
 # figures/NAME-ci.{png,pdf} (figures/common.gp).
 BAND ?= std
-FIGURES := zoom 4env n final seeds grid cost long
+FIGURES := zoom 4env n final seeds grid cost long authors
 FIGURE_CONFIGS_zoom := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_4env := $(MAIN_CONFIGS)
 FIGURE_CONFIGS_n    := $(N_CONFIGS)
@@ -371,7 +372,8 @@ GNUPLOT_VARS = envs='$(ENVS)'; bests='$(foreach e,$(ENVS),$(BEST_$e))'; best_n='
   zoom_bests='$(foreach e,$(zoom_envs),$(BEST_$e))'; zoom_ylow='$(foreach e,$(zoom_envs),$(word 1,$(zoom_y.$e)))'; \
   zoom_yhigh='$(foreach e,$(zoom_envs),$(word 2,$(zoom_y.$e)))'; band='$(BAND)'; seeds=$(FIGURE_SEEDS); \
   paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; \
-  fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'
+  fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'; authors_figure='$(authors_figure)'; \
+  authors_seeds='$(AUTHORS_SEEDS)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values

@@ -61,6 +61,11 @@ ablations = micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.1
 authors_pair_env = MountainCar-v0
 authors_pair_n = 10
 authors_pair_eta = 1 5
+# figure-authors: each seed of the authors' code against each of ours, a panel per OURS:THEIRS
+# (OURS a configuration under results/runs/; THEIRS the start of their runs' files under results/,
+# THEIRSK.csv for their seed K: results/authors/ for `make authors-runs`, the anchors' CartPole
+# runs); the same pairs as the claims' rows A.
+authors_figure = sweep/micarl-MountainCar-v0-n10-eta1-E64:authors/authors-MountainCar-v0-n10-eta1/seed sweep/micarl-MountainCar-v0-n10-eta5-E64:authors/authors-MountainCar-v0-n10-eta5/seed micarl-MountainCar-v0-n50-eta0.1:authors/authors-MountainCar-v0-n50-eta0.1/seed micarl-MountainCar-v0-n50-eta0.1-envs1:authors/authors-MountainCar-v0-n50-eta0.1/seed micarl-CartPole-v1-n10-eta0.1:anchors/authors-code/authors-cartpole-n10-eta0.1-seed micarl-Acrobot-v1-n50-eta1:authors/authors-Acrobot-v1-n50-eta1/seed micarl-Pendulum-v1-n50-eta0.1:authors/authors-Pendulum-v1-n50-eta0.1/seed
 
 # The fixed fan-in cascade (Sec. 4's future work, `--fan-in`) against the paper's full cascade:
 # each environment's paper setting with a fan-in of one (n) and four (4n) previous blocks, five
