@@ -372,8 +372,7 @@ GNUPLOT_VARS = envs='$(ENVS)'; bests='$(foreach e,$(ENVS),$(BEST_$e))'; best_n='
   zoom_bests='$(foreach e,$(zoom_envs),$(BEST_$e))'; zoom_ylow='$(foreach e,$(zoom_envs),$(word 1,$(zoom_y.$e)))'; \
   zoom_yhigh='$(foreach e,$(zoom_envs),$(word 2,$(zoom_y.$e)))'; band='$(BAND)'; seeds=$(FIGURE_SEEDS); \
   paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; \
-  fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'; authors_figure='$(authors_figure)'; \
-  authors_seeds='$(AUTHORS_SEEDS)'
+  fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'; authors_figure='$(authors_figure)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 .PHONY: figures $(FIGURES:%=figure-%) final-values
