@@ -70,7 +70,7 @@ Record read_record(const std::string& path) {
   return out;
 }
 
-std::map<std::string, double> read_settings(const std::string& path) {
+std::map<std::string, double> read_fixture_settings(const std::string& path) {
   std::ifstream in(path);
   REQUIRE_MESSAGE(in.good(), "cannot read " << path);
   std::map<std::string, double> out;
@@ -131,7 +131,7 @@ void compare_with_the_authors(bool torch_adam_rounding) {
   // MICARL_FIXTURE_DIR: another recording of the same inputs (e.g. their code in float64).
   const char* other = std::getenv("MICARL_FIXTURE_DIR");
   const std::string dir = other && *other ? std::string(other) + "/" : kFixture;
-  auto set = read_settings(dir + "settings.txt");
+  auto set = read_fixture_settings(dir + "settings.txt");
   MicaRLSettings s;
   s.block_size = static_cast<int>(set.at("block_size"));
   s.eta = set.at("eta");

@@ -164,4 +164,13 @@ std::map<std::string, std::string> read_provenance(const std::string& path) {
   return values;
 }
 
+std::map<std::string, std::string> read_settings(const std::string& path) {
+  auto values = read_provenance(path);
+  for (auto& [key, value] : values) {
+    value = value.substr(0, value.find('#'));
+    value.erase(value.find_last_not_of(" \t") + 1);
+  }
+  return values;
+}
+
 }  // namespace micarl

@@ -33,5 +33,9 @@ std::string provenance_path(const std::string& results_path);
 // and `#` comments skipped). Empty when the file does not exist; a line without "=" throws
 // std::invalid_argument("FILE:LINE: ...").
 std::map<std::string, std::string> read_provenance(const std::string& path);
+// A settings file read back (configs/*.ini, the registry configs/experiments.mk): the same lines,
+// and a comment after a value ("fan-in = 50  # one block") cut off, as the trainer's INI parser
+// and make cut it.
+std::map<std::string, std::string> read_settings(const std::string& path);
 
 }  // namespace micarl

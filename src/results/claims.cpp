@@ -1476,11 +1476,11 @@ std::string choice_words(const std::string& suffix) {
 // the file its runs are made from), not from the pair's name.
 std::string fan_in_words(const ClaimInputs& in, const std::string& variant) {
   const std::string path = in.config_dir + "/" + variant + ".ini";
-  const auto config = read_provenance(path);
+  const auto config = read_settings(path);
   const auto fan = config.find("fan-in");
-  if (fan == config.end())
+  if (fan == config.end() || fan->second.empty())
     throw std::invalid_argument("claims: the fan-in pair's configuration " + path + " is missing or sets no fan-in");
-  const std::string m = fan->second.substr(0, fan->second.find_first_of(" \t#"));
+  const std::string& m = fan->second;
   return "`--fan-in " + m + "` (a new block reads the inputs and the last " + m + " units) against the full cascade";
 }
 

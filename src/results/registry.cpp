@@ -10,20 +10,13 @@ namespace micarl {
 ExperimentRegistry read_registry(const std::string& path) {
   ExperimentRegistry r;
   r.path = path;
-  // The same key = value lines as a provenance file (one reader of both); make also ends a value
-  // at a `#`, so a comment after a value is cut here too.
-  std::map<std::string, std::string> lines;
+  // The key = value lines of a settings file (make ends a value at a `#`, as read_settings does).
   try {
-    lines = read_provenance(path);
+    r.values = read_settings(path);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("registry ") + e.what());
   }
-  if (lines.empty()) throw std::invalid_argument("registry " + path + ": missing, unreadable or empty");
-  for (auto& [key, value] : lines) {
-    std::string v = value.substr(0, value.find('#'));
-    v.erase(v.find_last_not_of(" \t") + 1);
-    r.values[key] = v;
-  }
+  if (r.values.empty()) throw std::invalid_argument("registry " + path + ": missing, unreadable or empty");
   return r;
 }
 
