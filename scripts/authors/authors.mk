@@ -58,7 +58,8 @@ $(eval $(call authors_config,Pendulum-v1,50,0.1,20,1 11))
 
 # Ours beside theirs (the registry's authors_pair_*): the grid's MountainCar n = 10 cells at E = 64
 # (their 10 000 gradient steps of 64 over 10 000 samples) with the seeds beside the grid's seed 1,
-# for the claims' rows A (`make authors-pair`, run by `make reproduce`: 8 runs of about a minute).
+# for the claims' rows A (`make authors-pair`, run by `make reproduce`: 8 runs, their time in
+# REPRODUCE.md's cost table).
 AUTHORS_PAIR_RUNS = $(foreach x,$(authors_pair_eta),$(foreach s,$(filter-out 1,$(seeds)),\
   $(RESULTS)/runs/sweep/micarl-$(authors_pair_env)-n$(authors_pair_n)-eta$x-E$(paper_e)/seed$s.csv))
 .PHONY: authors-pair
