@@ -330,6 +330,17 @@ TEST_CASE("against the authors' code: seeds that learn MountainCar compared by N
   const std::string what = "MountainCar n = 10, eta = 1 (the grid, E = 64): the authors' code learns";
   CHECK(find(checks, what).verdict == "not run");
   CHECK(find(checks, what).measured.find("authors-MountainCar-v0-n10-eta1") != std::string::npos);
+  // None of theirs stored, one in progress: not run, and the row says how far that run is.
+  const std::string their_dir = root + "/authors/authors-MountainCar-v0-n10-eta1";
+  fs::create_directories(their_dir);
+  std::ofstream(their_dir + "/seed3.checkpoint") << "x";
+  std::ofstream(their_dir + "/seed3.progress") << "iterations_reached = 3\nreward = -200 -200 -200\n";
+  const ClaimCheck early = find(evaluate_claims(inputs(root)), what);
+  CHECK(early.verdict == "not run");
+  CHECK(early.measured.find("seedK.csv (make authors-runs); of theirs in progress, not counted: seed 3 at iteration 3 (reward "
+                            "-200 at its last row, never above -190 so far)") != std::string::npos);
+  fs::remove(their_dir + "/seed3.checkpoint");
+  fs::remove(their_dir + "/seed3.progress");
   // Theirs: five seeds (their grid's), none learns, one more in progress: 5 of 5 against 0 of 5 is
   // a difference Newcombe's interval decides.
   const std::string theirs = root + "/authors/authors-MountainCar-v0-n10-eta1";
@@ -347,11 +358,11 @@ TEST_CASE("against the authors' code: seeds that learn MountainCar compared by N
   CHECK(c.measured.find("difference of shares 1, 95% Newcombe") == 0);
   CHECK(c.measured.find("ours 5 of 5 (seed 1 from iteration 40, seed 2 from iteration 40") != std::string::npos);
   CHECK(c.measured.find("theirs 0 of 5 (seed 1 not, seed 11 not, seed 100 not, seed 1001 not, seed 2999 not)") != std::string::npos);
-  CHECK(c.measured.find("; 1 more of theirs in progress, not counted: seed 7 (a checkpoint)") != std::string::npos);
+  CHECK(c.measured.find("; of theirs in progress, not counted: seed 7 (a checkpoint)") != std::string::npos);
   // A run in progress that keeps its rows so far is quoted with them, and still not counted.
   std::ofstream(theirs + "/seed7.progress") << "iterations_reached = 2\nreward = -200 -150\n";
   CHECK(find(evaluate_claims(inputs(root)), what).measured.find(
-            "theirs 0 of 5 (seed 1 not, seed 11 not, seed 100 not, seed 1001 not, seed 2999 not); 1 more of theirs in "
+            "theirs 0 of 5 (seed 1 not, seed 11 not, seed 100 not, seed 1001 not, seed 2999 not); of theirs in "
             "progress, not counted: seed 7 at iteration 2 (reward -150 at its last row, above -190 from iteration 2)") !=
         std::string::npos);
   // Two of theirs learn: 5 of 5 against 2 of 5 is not decided either way.

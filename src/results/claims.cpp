@@ -1038,8 +1038,7 @@ AuthorsRuns load_authors(const std::string& results_dir, const std::string& env,
 }
 std::string in_progress_words(const AuthorsRuns& a) {
   if (a.in_progress.empty()) return "";
-  return "; " + std::to_string(a.in_progress.size()) + " more of theirs in progress, not counted: " +
-         runs_in_progress_words(a.in_progress, a.env == "MountainCar-v0");
+  return "; of theirs in progress, not counted: " + runs_in_progress_words(a.in_progress, a.env == "MountainCar-v0");
 }
 
 // A MountainCar seed learns when its final reward is above kMountainCarLearnsAbove (as C3); the
@@ -1059,7 +1058,10 @@ std::string learning_iterations(const SeedCurves& c) {
 // never shown; a disagreement of 5 of 5 against 0 of 5 is).
 Measurement learns_as_often(const SeedCurves& ours, const AuthorsRuns& theirs) {
   Measurement m = prepare({{&ours, {"reward"}}, {&theirs.curves, {"reward"}}});
-  if (!m.not_run.empty()) return m;
+  if (!m.not_run.empty()) {
+    m.not_run += in_progress_words(theirs);  // how far their runs are, while too few are stored
+    return m;
+  }
   int a = 0, b = 0;
   for (const auto& s : ours.seeds) a += learns(s);
   for (const auto& s : theirs.curves.seeds) b += learns(s);
@@ -1083,7 +1085,10 @@ Measurement learns_as_often(const SeedCurves& ours, const AuthorsRuns& theirs) {
 Measurement same_reward(const SeedCurves& ours, const AuthorsRuns& theirs, long first, long last) {
   const PerSeed f = last == 0 ? final_of("reward") : window_of("reward", first, last);
   Measurement m = welch_measure({&ours, {"reward"}}, f, {&theirs.curves, {"reward"}}, f, "relative difference", "ours", "theirs");
-  if (!m.not_run.empty()) return m;
+  if (!m.not_run.empty()) {
+    m.not_run += in_progress_words(theirs);
+    return m;
+  }
   const double scale = std::fabs(mean_of(per_seed(theirs.curves, f)));
   m.estimate /= scale;
   m.interval = {m.interval.low / scale, m.interval.high / scale};
