@@ -471,7 +471,7 @@ def progress_text(a, rows):
     """A run in progress: its settings, the iterations reached and its logged columns so far."""
     lines = [f"env_id = {a.env}", f"nb_add_neurone_per_iter = {a.n}", f"eta = {a.eta!r}", f"seed = {a.seed}",
              f"iterations = {a.iterations}", f"iterations_reached = {len(rows)}"]
-    lines += [f"{k} = " + " ".join(fmt(r[k]) for r in rows) for k in ("reward", "loss", "entropy", "seconds")]
+    lines += [f"{k} = " + " ".join(fmt(r[k]) for r in rows) for k in ("steps", "reward", "loss", "entropy", "seconds")]
     return "\n".join(lines) + "\n"
 
 

@@ -169,7 +169,8 @@ def run_tests(code, gym, tmp):
     kv = dict(l.split(" = ", 1) for l in open(progress).read().splitlines()) if os.path.exists(progress) else {}
     check("beside the checkpoint, the run so far (.progress): its settings, 1 iteration of 3, the reward of the stored run's row 1",
           kv.get("env_id") == "CartPole-v1" and kv.get("iterations_reached") == "1" and kv.get("iterations") == "3"
-          and kv.get("reward", "").split() == [ref_rows[1].split(",")[2]], f"{kv} vs {ref_rows[:2]}")
+          and kv.get("reward", "").split() == [ref_rows[1].split(",")[2]]
+          and kv.get("steps", "").split() == [ref_rows[1].split(",")[1]], f"{kv} vs {ref_rows[:2]}")
     saved = j("checkpoint-of-iteration-1")
     if os.path.exists(j("stop", "seed1.checkpoint")):
         shutil.copyfile(j("stop", "seed1.checkpoint"), saved)
