@@ -12,7 +12,8 @@
 #   \finals{NAME}{CAPTION}    final values of a list of configurations (results/final.csv, final_seeds.csv)
 #   \ini{CONFIG}{KEY} the value of KEY in configs/CONFIG.ini
 #   \learns{ours|theirs}{SETTING} how many seeds learn MountainCar, as the rows A count them;
-#                    \inprogress{SETTING} their runs still in progress there
+#                    \learnsfrom{ours|theirs}{SETTING} the range of those seeds' first iterations
+#                    above -190 ("41--51", "none"); \inprogress{SETTING} their runs still in progress there
 #   \costall, \costnote  the "all" row of the cost table and the line under it
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
@@ -87,11 +88,24 @@ awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
          value = match(f[4], who " [0-9]+ of [0-9]+") ? substr(f[4], RSTART + length(who) + 1, RLENGTH - length(who) - 1) \
                                                      : who == "ours" ? "not compared yet" : "none stored"
          printf "\\expandafter\\def\\csname learns:%s:%s\\endcsname{%s}\n", who, s, value
+         # the first iterations above -190 of the seeds that learn on this side: "41--51"
+         lo = hi = ""
+         if (match(f[4], who " [0-9]+ of [0-9]+ \\([^)]*\\)")) {
+           part = substr(f[4], RSTART, RLENGTH)
+           while (match(part, /from iteration [0-9]+/)) {
+             it = substr(part, RSTART + 15, RLENGTH - 15) + 0
+             if (lo == "" || it < lo) lo = it
+             if (hi == "" || it > hi) hi = it
+             part = substr(part, RSTART + RLENGTH)
+           }
+         }
+         printf "\\expandafter\\def\\csname learnsfrom:%s:%s\\endcsname{%s}\n", who, s, lo == "" ? "none" : lo == hi ? lo : lo "--" hi
        }
        progress = match(f[4], /in progress, not counted: .*/) ? substr(f[4], RSTART + 26) : "none"
        printf "\\expandafter\\def\\csname inprogress:%s\\endcsname{%s}\n", s, progress
      }' "$claims"
 echo '\newcommand{\inprogress}[1]{\ifcsname inprogress:#1\endcsname\csname inprogress:#1\endcsname\else\textbf{??}\fi}'
+echo '\newcommand{\learnsfrom}[2]{\ifcsname learnsfrom:#1:#2\endcsname\csname learnsfrom:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\learns}[2]{\ifcsname learns:#1:#2\endcsname\csname learns:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\notrun}[1]{\csname notrun:#1\endcsname}'
 
