@@ -1001,9 +1001,8 @@ std::string runs_in_progress_words(const std::vector<RunInProgress>& runs, bool 
     }
     text += " at iteration " + std::to_string(rewards.size()) + " (reward " + fmt(rewards.back()) + " at its last row";
     if (mountain_car) {
-      const auto first = std::find_if(rewards.begin(), rewards.end(), [](double r) { return r > kMountainCarLearnsAbove; });
-      text += first != rewards.end() ? ", above -190 from iteration " + std::to_string(first - rewards.begin() + 1)
-                                     : ", never above -190 so far";
+      const long first = first_row_above(rewards, kMountainCarLearnsAbove);
+      text += first ? ", above -190 from iteration " + std::to_string(first) : ", never above -190 so far";
     }
     text += ")";
   }

@@ -247,17 +247,12 @@ double window_mean(const ResultsTable& run, const std::string& column, long firs
 
 double final_value(const ResultsTable& run, const std::string& column) { return window_mean(run, column, -kFinalRows, 0); }
 
-long first_row_above(const ResultsTable& run, const std::string& column, double line) {
-  const auto v = run.values(column);
-  const auto first = std::find_if(v.begin(), v.end(), [line](double x) { return x > line; });
-  return first == v.end() ? 0 : static_cast<long>(first - v.begin()) + 1;
+long first_row_above(const std::vector<double>& values, double line) {
+  const auto first = std::find_if(values.begin(), values.end(), [line](double x) { return x > line; });
+  return first == values.end() ? 0 : static_cast<long>(first - values.begin()) + 1;
 }
-
-int checkpoints_in(const std::string& dir) {
-  int n = 0;
-  if (std::filesystem::is_directory(dir))
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) n += entry.path().extension() == ".checkpoint";
-  return n;
+long first_row_above(const ResultsTable& run, const std::string& column, double line) {
+  return first_row_above(run.values(column), line);
 }
 
 namespace {

@@ -61,13 +61,13 @@ double final_value(const ResultsTable& run, const std::string& column);
 // MountainCar: a run learns when its reward is above this line (-200 is every step's -1 for the
 // 200 steps of an episode that never reaches the flag).
 constexpr double kMountainCarLearnsAbove = -190;
-// The first row (1-based) whose COLUMN is above LINE, 0 when none.
+// The first row (1-based) whose COLUMN is above LINE, 0 when none (of a column's VALUES: the first
+// of them above LINE).
 long first_row_above(const ResultsTable& run, const std::string& column, double line);
+long first_row_above(const std::vector<double>& values, double line);
 
 // The seedK.csv files directly in DIR, as (K, path), in seed order.
 std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir);
-// How many runs in DIR are in progress: the .checkpoint files directly in it (0 if DIR is none).
-int checkpoints_in(const std::string& dir);
 // The runs in progress in DIR (its seedK.checkpoint files; none if DIR is none), in seed order,
 // each with what its writer keeps beside the checkpoint, if it does (the authors' harness:
 // seedK.progress, key = value lines: its settings, iterations_reached, and each logged column
