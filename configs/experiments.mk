@@ -61,6 +61,14 @@ ablations = micarl-MountainCar-v0-n50-eta0.1:envs1 micarl-CartPole-v1-n10-eta0.1
 authors_pair_env = MountainCar-v0
 authors_pair_n = 10
 authors_pair_eta = 1 5
+# The authors' own code, run here where this package disagrees with the paper (`make authors-runs`,
+# scripts/authors/authors.mk): ENV:N:ETA:ITERATIONS:SEEDS (SEEDS joined by commas), each run stored
+# as results/authors/authors-ENV-nN-etaETA/seedK.csv. In this order: MountainCar n = 10 at eta 1
+# and 5 with the five seeds of their own grid (main() of cascade_mirror_rl_fqi.py); MountainCar at
+# the paper's setting, n = 50, eta 0.1, three of them; Acrobot n = 50, eta 1 and their discrete
+# Pendulum n = 50, eta 0.1, two seeds, the first 20 iterations. The claims' rows A and the report's
+# authors-runs table count the stored seeds against these.
+authors_plan = MountainCar-v0:10:1:100:1,11,100,1001,2999 MountainCar-v0:10:5:100:1,11,100,1001,2999 MountainCar-v0:50:0.1:100:1,11,100 Acrobot-v1:50:1:20:1,11 Pendulum-v1:50:0.1:20:1,11
 # figure-authors: each seed of the authors' code against each of ours, a panel per OURS:THEIRS
 # (OURS a configuration under results/runs/; THEIRS the start of their runs' files under results/,
 # THEIRSK.csv for their seed K: results/authors/ for `make authors-runs`, the anchors' CartPole

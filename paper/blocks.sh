@@ -13,7 +13,8 @@
 #   \ini{CONFIG}{KEY} the value of KEY in configs/CONFIG.ini
 #   \learns{ours|theirs}{SETTING} how many seeds learn MountainCar, as the rows A count them;
 #                    \learnsfrom{ours|theirs}{SETTING} the range of those seeds' first iterations
-#                    above -190 ("41--51", "none"); \inprogress{SETTING} their runs still in progress there
+#                    above -190 ("41--51", "none"); \inprogress{SETTING} their runs still in progress there;
+#                    \theirended{SETTING} their runs there that have ended and how many learn, in words
 #   \costall, \costnote  the "all" row of the cost table and the line under it
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
@@ -76,6 +77,8 @@ echo '\newcommand{\verdicts}[2]{\csname verdicts:#1\endcsname{#2}}'
 # \learns{ours|theirs}{SETTING}: "2 of 3" (SETTING: n10-eta1, n10-eta5, n50-eta0.1, n50-eta0.1-envs1,
 # from the row's statement); "none stored" while the row is not run. \inprogress{SETTING}: their
 # runs in progress there as the row quotes them ("seed 100 at iteration 45 (...)"), or "none".
+# \theirended{SETTING}: "of their 5 runs there that have ended, 3 learn (first above $-190$ at
+# iterations 50--72)", "their one run there that has ended does not learn", or none ended yet.
 awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
      inside && /^\\bottomrule/ { inside = 0 }
      inside && /^A & MountainCar n = / {
@@ -101,9 +104,20 @@ awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
          }
          printf "\\expandafter\\def\\csname learnsfrom:%s:%s\\endcsname{%s}\n", who, s, lo == "" ? "none" : lo == hi ? lo : lo "--" hi
        }
+       # (lo, hi: theirs, the last side of the loop) \theirended{SETTING}: their runs that have ended, in words
+       ended = "none of their runs there has ended yet"
+       if (match(f[4], /theirs [0-9]+ of [0-9]+/)) {
+         split(substr(f[4], RSTART + 7, RLENGTH - 7), c, " of ")
+         ended = (c[2] + 0 == 1 ? "their one run there that has ended " (c[1] + 0 ? "learns" : "does not learn") \
+                                : "of their " c[2] " runs there that have ended, " c[1] " learn") \
+                 (c[1] + 0 == 0 ? "" : " (first above $-190$ at iteration" (lo == hi ? " " lo : "s " lo "--" hi) ")")
+       }
+       printf "\\expandafter\\def\\csname theirended:%s\\endcsname{%s}\n", s, ended
        progress = match(f[4], /in progress, not counted: .*/) ? substr(f[4], RSTART + 26) : "none"
+       sub(/; on the stored seeds only.*/, "", progress)  # (a provisional row names the seeds it misses after)
        printf "\\expandafter\\def\\csname inprogress:%s\\endcsname{%s}\n", s, progress
      }' "$claims"
+echo '\newcommand{\theirended}[1]{\ifcsname theirended:#1\endcsname\csname theirended:#1\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\inprogress}[1]{\ifcsname inprogress:#1\endcsname\csname inprogress:#1\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\learnsfrom}[2]{\ifcsname learnsfrom:#1:#2\endcsname\csname learnsfrom:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\learns}[2]{\ifcsname learns:#1:#2\endcsname\csname learns:#1:#2\endcsname\else\textbf{??}\fi}'

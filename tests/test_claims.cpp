@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "results/claims.hpp"
+#include "results/registry.hpp"
 #include "results/results_table.hpp"
 #include "io/run_log.hpp"
 #include "results/seed_statistics.hpp"
@@ -337,7 +338,8 @@ TEST_CASE("against the authors' code: seeds that learn MountainCar compared by N
   std::ofstream(their_dir + "/seed3.progress") << "iterations_reached = 3\nreward = -200 -200 -200\n";
   const ClaimCheck early = find(evaluate_claims(inputs(root)), what);
   CHECK(early.verdict == "not run");
-  CHECK(early.measured.find("seedK.csv (make authors-runs); of theirs in progress, not counted: seed 3 at iteration 3 (reward "
+  CHECK(early.measured.find("authors-MountainCar-v0-n10-eta1/seed{1,11,100,1001,2999}.csv (make authors-runs); of theirs in "
+                            "progress, not counted: seed 3 at iteration 3 (reward "
                             "-200 at its last row, never above -190 so far)") != std::string::npos);
   fs::remove(their_dir + "/seed3.checkpoint");
   fs::remove(their_dir + "/seed3.progress");
@@ -376,6 +378,78 @@ TEST_CASE("against the authors' code: seeds that learn MountainCar compared by N
   CHECK(md.find("/ \\|theirs\\|") != std::string::npos);
   CHECK(md.find("/ |theirs|") == std::string::npos);
   fs::remove_all(root);
+}
+
+TEST_CASE("against the authors' code: their planned seeds are wanted, and one stored seed already gives a provisional share") {
+  const std::string root = "build/test_claims_authors_plan";
+  fs::remove_all(root);
+  // Ours at the paper's MountainCar setting: seeds 1 and 2 learn from row 60.
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", [](int row, int seed) { return seed <= 2 && row >= 60 ? -120.0 : -200.0; });
+  const std::string what = "MountainCar n = 50, eta = 0.1 (the paper's setting): the authors' code learns";
+  const std::string theirs = root + "/authors/authors-MountainCar-v0-n50-eta0.1";
+  fs::create_directories(theirs);
+  {
+    std::ofstream f(theirs + "/seed100.csv");
+    f << "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds\n";
+    for (int row = 1; row <= 100; ++row) f << row << "," << row * 10000 << "," << (row >= 71 ? -110 : -200) << ",nan,0.001,0.99,0.001,50,1.0\n";
+  }
+  ClaimInputs in = inputs(root);
+  REQUIRE(in.authors_seeds.at("authors-MountainCar-v0-n50-eta0.1") == std::vector<int>{1, 11, 100});
+  const ClaimCheck one = find(evaluate_claims(in), what);
+  // Ours 2 of 5 against theirs 1 of 1: Newcombe's interval on the one seed, provisional.
+  CHECK(one.verdict.rfind("inconclusive at 1 seed (", 0) == 0);
+  CHECK(one.verdict.find("(provisional: 1 of 3 seeds)") != std::string::npos);
+  CHECK(one.measured.find("difference of shares -0.6, 95% Newcombe") == 0);
+  CHECK(one.measured.find("theirs 1 of 1 (seed 100 from iteration 71)") != std::string::npos);
+  CHECK(one.measured.find("missing: " + theirs + "/seed{1,11}.csv (make authors-runs)") != std::string::npos);
+  // Without a plan for the folder, its stored seeds are all that is wanted: the same share, final.
+  in.authors_seeds.clear();
+  const ClaimCheck unplanned = find(evaluate_claims(in), what);
+  CHECK(unplanned.verdict.find("provisional") == std::string::npos);
+  CHECK(unplanned.measured.find("theirs 1 of 1 (seed 100 from iteration 71)") != std::string::npos);
+  // A check on a spread still needs two seeds: Acrobot's with one of its two planned stored.
+  write_runs(root, "micarl-Acrobot-v1-n50-eta1", [](int, int seed) { return -80.0 - seed; });
+  const std::string acrobot = root + "/authors/authors-Acrobot-v1-n50-eta1";
+  fs::create_directories(acrobot);
+  {
+    std::ofstream f(acrobot + "/seed1.csv");
+    f << "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds\n";
+    for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << ",-80,nan,0.001,0.01,0.001,50,1.0\n";
+  }
+  const ClaimCheck welch = find(evaluate_claims(inputs(root)), "Acrobot n = 50, eta = 1: the authors' code reaches");
+  CHECK(welch.verdict == "not run");
+  CHECK(welch.measured.find("1 of 2 seeds stored; missing: " + acrobot + "/seed11.csv (make authors-runs)") == 0);
+  fs::remove_all(root);
+}
+
+TEST_CASE("the registry's authors_plan: a malformed entry is refused, naming it") {
+  const std::string dir = "build/test_claims_plan";
+  fs::create_directories(dir);
+  std::string text;
+  {
+    std::ifstream f("configs/experiments.mk");
+    for (std::string line; std::getline(f, line);) text += line.rfind("authors_plan = ", 0) == 0 ? "@PLAN@\n" : line + "\n";
+  }
+  REQUIRE(text.find("@PLAN@") != std::string::npos);
+  for (const auto& [plan, message] : std::vector<std::pair<std::string, std::string>>{
+           {"MountainCar-v0:50:0.1:100", "'MountainCar-v0:50:0.1:100': not five fields"},
+           {"MountainCar-v0:50:0.1:100:1,x", "'x' is not a whole number"},
+           {"MountainCar-v0:n50:0.1:100:1", "'n50' is not a whole number"},
+           {"MountainCar-v0:50:0.1:100:1 MountainCar-v0:50:0.1:20:2", "authors-MountainCar-v0-n50-eta0.1 is planned twice"}}) {
+    CAPTURE(plan);
+    std::string t = text;
+    t.replace(t.find("@PLAN@"), 6, "authors_plan = " + plan);
+    std::ofstream(dir + "/r.mk") << t;
+    ClaimInputs in;
+    try {
+      apply_registry(in, read_registry(dir + "/r.mk"));
+      FAIL("accepted " << plan);
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find(dir + "/r.mk: authors_plan entry") == 0);
+      CHECK(std::string(e.what()).find(message) != std::string::npos);
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST_CASE("claims exits 2 and keeps the report when --results is wrong or --best names nothing stored") {

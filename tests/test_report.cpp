@@ -338,7 +338,7 @@ TEST_CASE("authors-runs: each configuration of their runs, its settings from the
   const std::vector<AblationCheck> none;
   const auto render = [&] { return render_block("authors-runs", {}, {{}, none, in}); };
   const std::string head =
-      "| their code (`results/authors/`) | settings | seeds stored | iterations | final reward per seed | MountainCar: first "
+      "| their code (`results/authors/`) | settings | seeds stored (of those planned) | iterations | final reward per seed | MountainCar: first "
       "iteration above -190 | wall time per run | CPU time per run | in progress |\n|---|---|---|---|---|---|---|---|---|\n";
   CHECK(render() == head + "| none stored yet (`make authors-runs`) | – | 0 | – | – | – | – | – | – |\n");
   const std::string dir = root + "/authors/authors-MountainCar-v0-n10-eta1";
@@ -353,9 +353,17 @@ TEST_CASE("authors-runs: each configuration of their runs, its settings from the
         << " (sum of the iterations' seconds column)\ncpu_seconds = 540 (this process's CPU time)\n";
   }
   std::ofstream(dir + "/seed100.checkpoint") << "x";
-  const std::string stored = "| `authors-MountainCar-v0-n10-eta1` | `MountainCar-v0`, n = 10, eta = 1 | 1, 11 | 40 | 1: -200; 11: -150 | "
+  // The seeds stored, beside those the registry's authors_plan gives the folder.
+  const std::string stored = "| `authors-MountainCar-v0-n10-eta1` | `MountainCar-v0`, n = 10, eta = 1 | 1, 11 (of 1, 11, 100, 1001, 2999) | 40 | 1: -200; 11: -150 | "
                              "1: never; 11: 30 | 60.0 min (10.0 min–110.0 min) | 9.0 min (9.0 min–9.0 min) | ";
   CHECK(render() == head + stored + "seed 100 (a checkpoint) |\n");
+  {
+    ClaimInputs two = in;
+    two.authors_seeds["authors-MountainCar-v0-n10-eta1"] = {1, 11};
+    CHECK(render_block("authors-runs", {}, {{}, none, two}).find("| 1, 11 (all planned) | 40 |") != std::string::npos);
+    two.authors_seeds.clear();  // a folder the plan does not name: its stored seeds alone
+    CHECK(render_block("authors-runs", {}, {{}, none, two}).find("eta = 1 | 1, 11 | 40 |") != std::string::npos);
+  }
   // A checkpoint with its run so far (the harness's seedK.progress): the iteration reached, the
   // last reward and, for MountainCar, the first iteration above -190; a checkpoint alone in its
   // folder gives the settings from its progress file.
@@ -373,7 +381,7 @@ TEST_CASE("authors-runs: each configuration of their runs, its settings from the
   CHECK(render() == head + stored +
                         "seed 7 at iteration 2 (reward -200 at its last row, never above -190 so far); seed 100 at iteration 3 "
                         "(reward -199 at its last row, above -190 from iteration 2) |\n"
-                        "| `authors-MountainCar-v0-n50-eta0.1` | `MountainCar-v0`, n = 50, eta = 0.1 | 0 | – | – | – | – | – | "
+                        "| `authors-MountainCar-v0-n50-eta0.1` | `MountainCar-v0`, n = 50, eta = 0.1 | none (of 1, 11, 100) | – | – | – | – | – | "
                         "seed 1 at iteration 1 (reward nan at its last row, never above -190 so far) |\n");
   std::ofstream(alone + "/seed1.progress") << "iterations_reached = 2\nreward = -200\n";  // a damaged progress file
   CHECK_THROWS_WITH_AS(render(), (alone + "/seed1.progress: its reward list does not have iterations_reached numbers").c_str(),

@@ -3,7 +3,7 @@
 #
 #   make authors-code    fetch their code and Gymnasium's source (git clone + checkout of the pinned
 #                        commits) into build/third-party/ (needs github.com)
-#   make authors-runs    the planned runs below, results/authors/CONFIG/seedK.csv + .provenance;
+#   make authors-runs    the registry's authors_plan, results/authors/CONFIG/seedK.csv + .provenance;
 #                        a stored run is skipped; each runs niced, one thread, checkpointed after
 #                        every iteration and resumed by running the same command again; -j2: two at once
 #   make authors-pair    ours at their MountainCar n = 10 settings, seeds 1-5 (the grid's seed 1 and four more)
@@ -34,12 +34,10 @@ AUTHORS_BLAS      = $(if $(wildcard $(authors_openblas_lib)/libblas.so.3),$(absp
 AUTHORS_RESULTS   = results/authors
 AUTHORS_LOGS      = build/authors-logs
 AUTHORS_NICE      = nice -n 19
-# Their own grid's seeds (main() of cascade_mirror_rl_fqi.py).
-AUTHORS_SEEDS     = 1 11 100 1001 2999
-
 # $(call authors_config,ENV,N,ETA,ITERATIONS,SEEDS): runs results/authors/authors-ENV-nN-etaETA/seedK.csv
 # with the paper's settings (10 000 samples and 10 000 gradient steps per iteration, batch 64,
-# lr 1e-3, replay memory 10 000, gamma 0.99, max_epoch 100), stopped after ITERATIONS iterations.
+# lr 1e-3, replay memory 10 000, gamma 0.99, max_epoch 100), stopped after ITERATIONS iterations
+# (a run stopped early is complete at that many rows; its provenance says so).
 # Pendulum-v1 is their DiscretePendulum (torques -2, 0, 2).
 authors_runs :=
 define authors_config
@@ -47,14 +45,10 @@ authors_runs += $(foreach s,$5,$(AUTHORS_RESULTS)/authors-$1-n$2-eta$3/seed$s.cs
 $(foreach s,$5,$(eval authors_args_$(AUTHORS_RESULTS)/authors-$1-n$2-eta$3/seed$s.csv := \
   --env $(if $(filter Pendulum-v1,$1),DiscretePendulum,$1) --n $2 --eta $3 --seed $s --max-epoch 100 --iterations $4))
 endef
-# The plan, in this order: (a) MountainCar n = 10, eta 1 and 5, their five seeds; (b) MountainCar
-# n = 50, eta 0.1, three seeds; (c) Acrobot n = 50 eta 1 and discrete Pendulum n = 50 eta 0.1,
-# two seeds, 20 iterations (a complete run of 20 rows; their provenance says so).
-$(eval $(call authors_config,MountainCar-v0,10,1,100,$(AUTHORS_SEEDS)))
-$(eval $(call authors_config,MountainCar-v0,10,5,100,$(AUTHORS_SEEDS)))
-$(eval $(call authors_config,MountainCar-v0,50,0.1,100,1 11 100))
-$(eval $(call authors_config,Acrobot-v1,50,1,20,1 11))
-$(eval $(call authors_config,Pendulum-v1,50,0.1,20,1 11))
+# The plan is the registry's authors_plan, in its order: ENV:N:ETA:ITERATIONS:SEEDS.
+authors_plan_fields = $(subst :, ,$1)
+authors_plan_call = $(call authors_config,$(word 1,$1),$(word 2,$1),$(word 3,$1),$(word 4,$1),$(subst $(comma), ,$(word 5,$1)))
+$(foreach p,$(authors_plan),$(eval $(call authors_plan_call,$(call authors_plan_fields,$p))))
 
 # Ours beside theirs (the registry's authors_pair_*): the grid's MountainCar n = 10 cells at E = 64
 # (their 10 000 gradient steps of 64 over 10 000 samples) with the seeds beside the grid's seed 1,

@@ -227,7 +227,7 @@ struct Read {
 
 // Whether the reads can be measured: a "not run" measurement when not (fewer than two seeds, or
 // a column that a stored run does not have yet), else one with the seeds filled in.
-Measurement prepare(const std::vector<Read>& reads) {
+Measurement prepare(const std::vector<Read>& reads, int least_seeds = 2) {
   Measurement m;
   std::string missing;
   int fewest = 1 << 30;
@@ -238,9 +238,9 @@ Measurement prepare(const std::vector<Read>& reads) {
   }
   m.seeds = fewest;
   m.missing = missing;
-  if (fewest < 2) {  // one seed has no spread
+  if (fewest < least_seeds) {  // one seed has no spread
     m.not_run = fewest == 0 ? "missing: " + missing
-                            : "1 of " + std::to_string(m.wanted) + " seeds stored; missing: " + missing;
+                            : "1 of " + std::to_string(m.wanted) + " seeds stored" + (missing.empty() ? " (a spread needs two)" : "; missing: " + missing);
     return m;
   }
   for (const Read& r : reads)
@@ -361,7 +361,8 @@ std::string verdict_of(const Criterion& c, const Measurement& m) {
   } else if (c.rejects_all(m.interval)) {
     v = kFails;
   } else {
-    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " " + m.unit;
+    // ("at 1 seed": a share's comparison can stand on one seed of a group)
+    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " " + (m.seeds == 1 ? m.unit.substr(0, m.unit.size() - 1) : m.unit);
     if (!std::isfinite(m.interval.high - m.interval.low)) {
       v += " (some resamples are unbounded: more seeds needed, how many is not estimated)";
     } else if (c.margin(m.estimate) == 0) {
@@ -1019,10 +1020,10 @@ struct AuthorsRuns {
   SeedCurves curves;
   std::vector<RunInProgress> in_progress;
 };
-AuthorsRuns load_authors(const std::string& results_dir, const std::string& env, int n, const std::string& eta) {
+AuthorsRuns load_authors(const ClaimInputs& in, const std::string& env, int n, const std::string& eta) {
   AuthorsRuns a;
   a.env = env;
-  const std::string dir = results_dir + "/authors/authors-" + env + "-n" + std::to_string(n) + "-eta" + eta;
+  const std::string config = authors_config(env, n, eta), dir = in.results_dir + "/authors/" + config;
   a.curves.config = dir;
   if (std::filesystem::is_directory(dir)) {
     for (const auto& [seed, path] : seed_files_in(dir)) {
@@ -1031,8 +1032,20 @@ AuthorsRuns load_authors(const std::string& results_dir, const std::string& env,
     }
   }
   a.in_progress = runs_in_progress(dir);
-  a.curves.wanted = a.curves.seeds.size();
-  if (a.curves.seeds.size() < 2) a.curves.missing = dir + "/seedK.csv (make authors-runs)";
+  // Wanted: the seeds the registry's authors_plan gives this setting (and any other stored).
+  std::string absent;
+  size_t wanted = a.curves.seeds.size();
+  if (const auto plan = in.authors_seeds.find(config); plan != in.authors_seeds.end())
+    for (int seed : plan->second)
+      if (std::find(a.curves.seed_ids.begin(), a.curves.seed_ids.end(), seed) == a.curves.seed_ids.end()) {
+        absent += (absent.empty() ? "" : ",") + std::to_string(seed);
+        ++wanted;
+      }
+  a.curves.wanted = wanted;
+  if (!absent.empty())
+    a.curves.missing = dir + "/seed" + (absent.find(',') == std::string::npos ? absent : "{" + absent + "}") + ".csv (make authors-runs)";
+  else if (a.curves.seeds.empty())
+    a.curves.missing = dir + "/seedK.csv (make authors-runs)";
   return a;
 }
 std::string in_progress_words(const AuthorsRuns& a) {
@@ -1056,7 +1069,8 @@ std::string learning_iterations(const SeedCurves& c) {
 // against five it cannot be narrower than about +-0.4, so agreement within one seed in five is
 // never shown; a disagreement of 5 of 5 against 0 of 5 is).
 Measurement learns_as_often(const SeedCurves& ours, const AuthorsRuns& theirs) {
-  Measurement m = prepare({{&ours, {"reward"}}, {&theirs.curves, {"reward"}}});
+  // A share needs no spread: one stored seed gives a (provisional) interval.
+  Measurement m = prepare({{&ours, {"reward"}}, {&theirs.curves, {"reward"}}}, 1);
   if (!m.not_run.empty()) {
     m.not_run += in_progress_words(theirs);  // how far their runs are, while too few are stored
     return m;
@@ -1113,7 +1127,7 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
     t.push_back({"A", "MountainCar " + s.words + ": the authors' code learns on as many seeds as this package",
                  "ours - theirs in the share of seeds whose final reward > -190, within +-0.2 (one seed in five)",
                  between(-0.2, 0.2), [s, mc](Runs& r) {
-                   return learns_as_often(r(s.ours), load_authors(r.inputs().results_dir, mc, s.n, s.eta));
+                   return learns_as_often(r(s.ours), load_authors(r.inputs(), mc, s.n, s.eta));
                  }});
   // CartPole: their runs stored with the anchors (100 iterations, n = 10, eta = 0.1).
   t.push_back({"A", "CartPole n = 10, eta = 0.1: the authors' code reaches this package's final reward",
@@ -1134,7 +1148,7 @@ void add_authors(std::vector<Check>& t, const ClaimInputs& in) {
                           ": the authors' code reaches this package's reward over iterations 11-20",
                  "(ours - theirs) / |theirs| of the mean training reward over rows 11-20 within +-10%", between(-0.1, 0.1),
                  [env, n, eta](Runs& r) {
-                   return same_reward(r(micarl_config(r.inputs(), env)), load_authors(r.inputs().results_dir, env, n, eta), 10, 20);
+                   return same_reward(r(micarl_config(r.inputs(), env)), load_authors(r.inputs(), env, n, eta), 10, 20);
                  }});
 }
 
@@ -1459,6 +1473,40 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
     in.long_runs[env] = registry.words("long_runs." + env);
     in.long_asks[env] = registry.word("long_asks." + env);
   }
+  // ENV:N:ETA:ITERATIONS:SEEDS, the seeds joined by commas.
+  for (const auto& entry : registry.words("authors_plan")) {
+    const auto bad = [&](const std::string& why) {
+      return std::invalid_argument(registry.path + ": authors_plan entry '" + entry + "': " + why +
+                                   " (ENV:N:ETA:ITERATIONS:SEEDS, the seeds joined by commas)");
+    };
+    std::vector<std::string> fields;
+    for (size_t from = 0;;) {
+      const size_t colon = entry.find(':', from);
+      fields.push_back(entry.substr(from, colon == std::string::npos ? std::string::npos : colon - from));
+      if (colon == std::string::npos) break;
+      from = colon + 1;
+    }
+    if (fields.size() != 5) throw bad("not five fields");
+    const auto whole = [&](const std::string& word) {
+      if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos) throw bad("'" + word + "' is not a whole number");
+      return std::stoi(word);
+    };
+    std::vector<int> seeds;
+    for (size_t from = 0;;) {
+      const size_t comma = fields[4].find(',', from);
+      seeds.push_back(whole(fields[4].substr(from, comma == std::string::npos ? std::string::npos : comma - from)));
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+    whole(fields[3]);  // (the iterations: make's, checked here all the same)
+    const std::string config = authors_config(fields[0], whole(fields[1]), fields[2]);
+    if (in.authors_seeds.count(config)) throw bad(config + " is planned twice");
+    in.authors_seeds[config] = seeds;
+  }
+}
+
+std::string authors_config(const std::string& env, int n, const std::string& eta) {
+  return "authors-" + env + "-n" + std::to_string(n) + "-eta" + eta;
 }
 
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs) {

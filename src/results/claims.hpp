@@ -75,6 +75,9 @@ struct ClaimInputs {
   // fan-in that the registry's rule picks from fan_in_pairs.
   std::map<std::string, std::vector<std::string>> long_runs;
   std::map<std::string, std::string> long_asks;  // env id -> what its longer runs are asked (claims.cpp, long_questions)
+  // The authors' own code run here (the registry's authors_plan, `make authors-runs`): their runs'
+  // folder under RESULTS/authors (authors_config) -> the seeds planned there, in the plan's order.
+  std::map<std::string, std::vector<int>> authors_seeds;
 };
 
 // Sets every list of IN from the registry: the environments, their best settings (best, best_n,
@@ -92,6 +95,9 @@ std::vector<ResultsTable> authors_cartpole_runs(const std::string& anchors_dir);
 // row, never above -190 so far)" (MOUNTAIN_CAR: the first iteration above -190, as C3 counts a
 // seed that learns), "seed 7 (a checkpoint)" for one whose rows so far are not kept.
 std::string runs_in_progress_words(const std::vector<RunInProgress>& runs, bool mountain_car);
+
+// "authors-ENV-nN-etaX", the folder of the authors' runs at that setting under RESULTS/authors.
+std::string authors_config(const std::string& env, int n, const std::string& eta);
 
 // "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);

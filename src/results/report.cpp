@@ -391,7 +391,7 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
   takes_no_arguments("authors-runs", args);
   namespace fs = std::filesystem;
   const std::string root = s.inputs.results_dir + "/authors";
-  std::string md = header({"their code (`results/authors/`)", "settings", "seeds stored", "iterations",
+  std::string md = header({"their code (`results/authors/`)", "settings", "seeds stored (of those planned)", "iterations",
                            "final reward per seed", "MountainCar: first iteration above -190", "wall time per run",
                            "CPU time per run", "in progress"});
   std::vector<fs::path> dirs;
@@ -435,7 +435,17 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
         settings = "`" + env + "`, n = " + run.progress.at("nb_add_neurone_per_iter") + ", eta = " + run.progress.at("eta");
         mountain_car = env == "MountainCar-v0";
       }
-    md += row({"`" + dir.filename().string() + "`", settings, seeds.empty() ? "0" : joined(seeds, ", "), iterations,
+    // The seeds the registry's authors_plan gives this folder, beside those stored.
+    std::string stored = seeds.empty() ? "none" : joined(seeds, ", ");
+    if (const auto plan = s.inputs.authors_seeds.find(dir.filename().string()); plan != s.inputs.authors_seeds.end()) {
+      std::vector<std::string> planned, absent;
+      for (int seed : plan->second) {
+        planned.push_back(std::to_string(seed));
+        if (std::find(seeds.begin(), seeds.end(), planned.back()) == seeds.end()) absent.push_back(planned.back());
+      }
+      stored += absent.empty() ? " (all planned)" : " (of " + joined(planned, ", ") + ")";
+    }
+    md += row({"`" + dir.filename().string() + "`", settings, stored, iterations,
                finals.empty() ? kMissing : joined(finals, "; "),
                mountain_car && !first_learning.empty() ? joined(first_learning, "; ") : kMissing, time_cells(wall)[0], time_cells(cpu)[0],
                in_progress.empty() ? kMissing : runs_in_progress_words(in_progress, mountain_car)});
