@@ -402,6 +402,8 @@ TEST_CASE("against the authors' code: their planned seeds are wanted, and one st
   CHECK(one.measured.find("difference of shares -0.6, 95% Newcombe") == 0);
   CHECK(one.measured.find("theirs 1 of 1 (seed 100 from iteration 71)") != std::string::npos);
   CHECK(one.measured.find("missing: " + theirs + "/seed{1,11}.csv (make authors-runs)") != std::string::npos);
+  // Five against one is not the coverage table's five against five: the exact coverage there.
+  CHECK(one.measured.find("Newcombe's exact coverage at 5 against 1 seed: at least 93.3") != std::string::npos);
   // Without a plan for the folder, its stored seeds are all that is wanted: the same share, final.
   in.authors_seeds.clear();
   const ClaimCheck unplanned = find(evaluate_claims(in), what);

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "common/rng.hpp"
 #include "results/seed_statistics.hpp"
 
 using namespace micarl;
@@ -194,6 +196,35 @@ TEST_CASE("Wilson and Newcombe intervals against known values") {
   // Five of five against none of five: a difference the interval decides.
   CHECK(newcombe_interval(5, 5, 0, 5).low > 0.2);
   CHECK_THROWS(wilson_interval(6, 5));
+}
+
+TEST_CASE("Newcombe's exact coverage: the binomial sum against a simulation, and its minima at 5 against 1 seed") {
+  // A simulation of the same probability, independent of the sum: 200 000 draws of both groups.
+  for (const auto& [n_a, n_b, p_a, p_b] : std::vector<std::tuple<int, int, double, double>>{{5, 1, 0.3, 0.3}, {5, 1, 0.6, 0.95}, {5, 5, 0.3, 0.3}}) {
+    CAPTURE(n_a);
+    CAPTURE(n_b);
+    CAPTURE(p_a);
+    CAPTURE(p_b);
+    micarl::Rng rng(7);
+    const int draws = 200000;
+    int covered = 0;
+    for (int t = 0; t < draws; ++t) {
+      int a = 0, b = 0;
+      for (int k = 0; k < n_a; ++k) a += rng.uniform() < p_a;
+      for (int k = 0; k < n_b; ++k) b += rng.uniform() < p_b;
+      const Interval i = newcombe_interval(a, n_a, b, n_b);
+      covered += i.low - 1e-12 <= p_a - p_b && p_a - p_b <= i.high + 1e-12;
+    }
+    const double exact = newcombe_coverage_at(n_a, n_b, p_a, p_b), seen = static_cast<double>(covered) / draws;
+    CHECK(std::fabs(seen - exact) < 4 * std::sqrt(exact * (1 - exact) / draws));
+  }
+  // The minima, as an independent sum (Python, math.comb) gives them: 93.3% and 84.9% at 5 against 1.
+  const ShareCoverage c = newcombe_coverage(5, 1);
+  CHECK(c.equal_shares == doctest::Approx(0.933).epsilon(1e-3 / 0.933));
+  CHECK(c.any_shares == doctest::Approx(0.849).epsilon(1e-3 / 0.849));
+  CHECK(newcombe_coverage_at(5, 5, 0.3, 0.3) == doctest::Approx(0.942).epsilon(1e-3 / 0.942));
+  CHECK_THROWS(newcombe_coverage_at(5, 0, 0.3, 0.3));
+  CHECK_THROWS(newcombe_coverage_at(5, 1, 0.0, 0.3));
 }
 
 TEST_CASE("t and Welch intervals by hand") {

@@ -1086,7 +1086,16 @@ Measurement learns_as_often(const SeedCurves& ours, const AuthorsRuns& theirs) {
   m.label = "difference of shares";
   m.detail = "ours " + std::to_string(a) + " of " + std::to_string(ours.size()) + " (" + learning_iterations(ours) +
              "); theirs " + std::to_string(b) + " of " + std::to_string(theirs.curves.size()) + " (" +
-             learning_iterations(theirs.curves) + ")" + in_progress_words(theirs);
+             learning_iterations(theirs.curves) + ")";
+  // Groups of other sizes than the coverage table's: the interval's exact coverage at these.
+  if (ours.size() != kCoverageSeeds || theirs.curves.size() != kCoverageSeeds) {
+    const ShareCoverage c = newcombe_coverage(ours.size(), theirs.curves.size());
+    m.detail += "; Newcombe's exact coverage at " + std::to_string(ours.size()) + " against " +
+                std::to_string(theirs.curves.size()) + (theirs.curves.size() == 1 ? " seed" : " seeds") + ": at least " +
+                fmt(100 * c.equal_shares) + "% when both shares are equal, " + fmt(100 * c.any_shares) +
+                "% over all pairs (shares 0.05 to 0.95)";
+  }
+  m.detail += in_progress_words(theirs);  // (last: the article's \inprogress reads to the end)
   return m;
 }
 

@@ -272,6 +272,38 @@ Interval newcombe_interval(int passes_a, int n_a, int passes_b, int n_b, double 
           d + std::sqrt((a.high - pa) * (a.high - pa) + (pb - b.low) * (pb - b.low))};
 }
 
+double newcombe_coverage_at(int n_a, int n_b, double p_a, double p_b, double level) {
+  if (n_a < 1 || n_b < 1) throw std::invalid_argument("newcombe_coverage_at: a group without seeds");
+  // P(k of n) for k = 0..n, by the recurrence P(k+1) = P(k) (n-k)/(k+1) p/(1-p) (p inside (0, 1)).
+  const auto binomial = [](int n, double p) {
+    std::vector<double> pk(static_cast<size_t>(n) + 1);
+    pk[0] = std::pow(1 - p, n);
+    for (int k = 0; k < n; ++k) pk[static_cast<size_t>(k) + 1] = pk[static_cast<size_t>(k)] * (n - k) / (k + 1) * p / (1 - p);
+    return pk;
+  };
+  if (!(p_a > 0 && p_a < 1 && p_b > 0 && p_b < 1)) throw std::invalid_argument("newcombe_coverage_at: shares must be inside (0, 1)");
+  const auto pa = binomial(n_a, p_a), pb = binomial(n_b, p_b);
+  const double truth = p_a - p_b, slack = 1e-12;  // (the interval's ends are sums of floats)
+  double covered = 0;
+  for (int a = 0; a <= n_a; ++a)
+    for (int b = 0; b <= n_b; ++b) {
+      const Interval i = newcombe_interval(a, n_a, b, n_b, level);
+      if (i.low - slack <= truth && truth <= i.high + slack) covered += pa[static_cast<size_t>(a)] * pb[static_cast<size_t>(b)];
+    }
+  return covered;
+}
+
+ShareCoverage newcombe_coverage(int n_a, int n_b, double level) {
+  ShareCoverage c{1, 1};
+  for (int i = 1; i <= 19; ++i)
+    for (int j = 1; j <= 19; ++j) {
+      const double x = newcombe_coverage_at(n_a, n_b, i / 20.0, j / 20.0, level);
+      c.any_shares = std::min(c.any_shares, x);
+      if (i == j) c.equal_shares = std::min(c.equal_shares, x);
+    }
+  return c;
+}
+
 double expanded_tail(int n, double level) {
   if (n < 2) throw std::invalid_argument("expanded_tail: fewer than two values");
   const double nn = n;

@@ -90,6 +90,15 @@ Interval wilson_interval(int passes, int n, double level = 0.95);
 // seeds that all fail against five that all fail give about [-0.43, 0.43]); its coverage at five
 // seeds is in the coverage table.
 Interval newcombe_interval(int passes_a, int n_a, int passes_b, int n_b, double level = 0.95);
+// Newcombe's interval's exact coverage at n_a against n_b seeds (no simulation: the binomial sum
+// over every outcome): the probability that it holds p_a - p_b when the groups' true shares are
+// p_a and p_b. newcombe_coverage: its smallest value over shares 0.05, 0.10, ..., 0.95, with both
+// shares equal and over every pair, for a comparison whose groups are not the coverage table's.
+double newcombe_coverage_at(int n_a, int n_b, double p_a, double p_b, double level = 0.95);
+struct ShareCoverage {
+  double equal_shares, any_shares;
+};
+ShareCoverage newcombe_coverage(int n_a, int n_b, double level = 0.95);
 // The tail of the expanded percentile bootstrap for a sample of n (n >= 2): Phi(-sqrt(n/(n-1))
 // t_{n-1, (1+level)/2}); 0.00095 for n = 5 at level 0.95 (against 0.025 for the plain one).
 double expanded_tail(int n, double level = 0.95);
@@ -114,7 +123,8 @@ struct CoverageStudy {
 constexpr int kCoverageTrials = 4000;
 constexpr int kCoverageResamples = 2000;  // per bootstrap interval of the study (the checks: 10 000)
 constexpr std::uint64_t kCoverageSeed = 20261217;
-CoverageStudy coverage_study(int trials = kCoverageTrials, int seeds = 5, int resamples = kCoverageResamples,
+constexpr int kCoverageSeeds = 5;  // the coverage table's sample size: the paper's five seeds
+CoverageStudy coverage_study(int trials = kCoverageTrials, int seeds = kCoverageSeeds, int resamples = kCoverageResamples,
                              std::uint64_t seed = kCoverageSeed);
 // The study as a Markdown table (a row per method, a column per population) and its one-line
 // legend.
