@@ -1488,25 +1488,23 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
       return std::invalid_argument(registry.path + ": authors_plan entry '" + entry + "': " + why +
                                    " (ENV:N:ETA:ITERATIONS:SEEDS, the seeds joined by commas)");
     };
-    std::vector<std::string> fields;
-    for (size_t from = 0;;) {
-      const size_t colon = entry.find(':', from);
-      fields.push_back(entry.substr(from, colon == std::string::npos ? std::string::npos : colon - from));
-      if (colon == std::string::npos) break;
-      from = colon + 1;
-    }
+    const auto split = [](const std::string& text, char separator) {
+      std::vector<std::string> parts;
+      for (size_t from = 0;;) {
+        const size_t at = text.find(separator, from);
+        parts.push_back(text.substr(from, at == std::string::npos ? std::string::npos : at - from));
+        if (at == std::string::npos) return parts;
+        from = at + 1;
+      }
+    };
+    const std::vector<std::string> fields = split(entry, ':');
     if (fields.size() != 5) throw bad("not five fields");
     const auto whole = [&](const std::string& word) {
       if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos) throw bad("'" + word + "' is not a whole number");
       return std::stoi(word);
     };
     std::vector<int> seeds;
-    for (size_t from = 0;;) {
-      const size_t comma = fields[4].find(',', from);
-      seeds.push_back(whole(fields[4].substr(from, comma == std::string::npos ? std::string::npos : comma - from)));
-      if (comma == std::string::npos) break;
-      from = comma + 1;
-    }
+    for (const auto& seed : split(fields[4], ',')) seeds.push_back(whole(seed));
     whole(fields[3]);  // (the iterations: make's, checked here all the same)
     const std::string config = authors_config(fields[0], whole(fields[1]), fields[2]);
     if (in.authors_seeds.count(config)) throw bad(config + " is planned twice");
