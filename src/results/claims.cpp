@@ -1033,15 +1033,10 @@ AuthorsRuns load_authors(const ClaimInputs& in, const std::string& env, int n, c
   }
   a.in_progress = runs_in_progress(dir);
   // Wanted: the seeds the registry's authors_plan gives this setting (and any other stored).
+  const std::vector<int> not_stored = authors_seeds_not_stored(in, config, a.curves.seed_ids);
   std::string absent;
-  size_t wanted = a.curves.seeds.size();
-  if (const auto plan = in.authors_seeds.find(config); plan != in.authors_seeds.end())
-    for (int seed : plan->second)
-      if (std::find(a.curves.seed_ids.begin(), a.curves.seed_ids.end(), seed) == a.curves.seed_ids.end()) {
-        absent += (absent.empty() ? "" : ",") + std::to_string(seed);
-        ++wanted;
-      }
-  a.curves.wanted = wanted;
+  for (int seed : not_stored) absent += (absent.empty() ? "" : ",") + std::to_string(seed);
+  a.curves.wanted = a.curves.seeds.size() + not_stored.size();
   if (!absent.empty())
     a.curves.missing = dir + "/seed" + (absent.find(',') == std::string::npos ? absent : "{" + absent + "}") + ".csv (make authors-runs)";
   else if (a.curves.seeds.empty())
@@ -1514,6 +1509,14 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
 
 std::string authors_config(const std::string& env, int n, const std::string& eta) {
   return "authors-" + env + "-n" + std::to_string(n) + "-eta" + eta;
+}
+
+std::vector<int> authors_seeds_not_stored(const ClaimInputs& in, const std::string& config, const std::vector<int>& stored) {
+  std::vector<int> absent;
+  if (const auto plan = in.authors_seeds.find(config); plan != in.authors_seeds.end())
+    for (int seed : plan->second)
+      if (std::find(stored.begin(), stored.end(), seed) == stored.end()) absent.push_back(seed);
+  return absent;
 }
 
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs) {

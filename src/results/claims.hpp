@@ -98,6 +98,9 @@ std::string runs_in_progress_words(const std::vector<RunInProgress>& runs, bool 
 
 // "authors-ENV-nN-etaX", the folder of the authors' runs at that setting under RESULTS/authors.
 std::string authors_config(const std::string& env, int n, const std::string& eta);
+// The seeds that in.authors_seeds plans for CONFIG (an authors_config) and STORED lacks, in the
+// plan's order; none when the plan does not name CONFIG.
+std::vector<int> authors_seeds_not_stored(const ClaimInputs& in, const std::string& config, const std::vector<int>& stored);
 
 // "sweep/micarl-ENV-nN-etaX-EE", the setting's folder under RESULTS/runs.
 std::string sweep_config(const std::string& env, int n, const std::string& eta, int epochs);

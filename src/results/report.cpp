@@ -403,6 +403,7 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
                                      kMissing, kMissing, kMissing});
   for (const auto& dir : dirs) {
     std::vector<std::string> seeds, finals, first_learning;
+    std::vector<int> seed_ids;
     std::vector<double> wall, cpu;
     std::string settings = kMissing, iterations = kMissing;
     bool mountain_car = false;
@@ -420,6 +421,7 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
       mountain_car = env == "MountainCar-v0";
       iterations = std::to_string(run.values("reward").size());
       seeds.push_back(std::to_string(seed));
+      seed_ids.push_back(seed);
       finals.push_back(std::to_string(seed) + ": " + number(final_value(run, "reward")));
       const long first = first_row_above(run, "reward", kMountainCarLearnsAbove);
       first_learning.push_back(std::to_string(seed) + ": " + (first ? std::to_string(first) : "never"));
@@ -438,12 +440,10 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
     // The seeds the registry's authors_plan gives this folder, beside those stored.
     std::string stored = seeds.empty() ? "none" : joined(seeds, ", ");
     if (const auto plan = s.inputs.authors_seeds.find(dir.filename().string()); plan != s.inputs.authors_seeds.end()) {
-      std::vector<std::string> planned, absent;
-      for (int seed : plan->second) {
-        planned.push_back(std::to_string(seed));
-        if (std::find(seeds.begin(), seeds.end(), planned.back()) == seeds.end()) absent.push_back(planned.back());
-      }
-      stored += absent.empty() ? " (all planned)" : " (of " + joined(planned, ", ") + ")";
+      std::vector<std::string> planned;
+      for (int seed : plan->second) planned.push_back(std::to_string(seed));
+      stored += authors_seeds_not_stored(s.inputs, plan->first, seed_ids).empty() ? " (all planned)"
+                                                                                   : " (of " + joined(planned, ", ") + ")";
     }
     md += row({"`" + dir.filename().string() + "`", settings, stored, iterations,
                finals.empty() ? kMissing : joined(finals, "; "),
