@@ -373,6 +373,19 @@ TEST_CASE("authors-runs: each configuration of their runs, its settings from the
   CHECK(render() == head + stored +
                         "seed 7 at iteration 2 (reward -200 at its last row, never above -190 so far); seed 100 at iteration 3 "
                         "(reward -199 at its last row, above -190 from iteration 2) |\n");
+  {
+    // A clone has the progress files and not the checkpoints (never committed): the same row.
+    const std::string with_checkpoints = render();
+    fs::remove(dir + "/seed7.checkpoint");
+    fs::remove(dir + "/seed100.checkpoint");
+    CHECK(render() == with_checkpoints);
+    // A seed whose CSV is stored is not in progress, whatever the harness left beside it.
+    std::ofstream(dir + "/seed11.progress") << "iterations_reached = 1\nreward = -200\n";
+    std::ofstream(dir + "/seed11.checkpoint") << "x";
+    CHECK(render() == with_checkpoints);
+    fs::remove(dir + "/seed11.progress");
+    fs::remove(dir + "/seed11.checkpoint");
+  }
   const std::string alone = root + "/authors/authors-MountainCar-v0-n50-eta0.1";
   fs::create_directories(alone);
   std::ofstream(alone + "/seed1.checkpoint") << "x";

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -288,7 +289,14 @@ std::vector<double> RunInProgress::column(const std::string& name) const {
 std::vector<RunInProgress> runs_in_progress(const std::string& dir) {
   std::vector<RunInProgress> runs;
   if (!std::filesystem::is_directory(dir)) return runs;
-  for (const auto& [seed, checkpoint] : seed_files_with(dir, ".checkpoint")) {
+  // A run is in progress where its checkpoint or its progress file is and its CSV is not: the
+  // checkpoints stay on the machine that runs them (never committed), so a clone finds the same
+  // runs, with the same rows so far, from the progress files alone.
+  std::set<int> seeds;
+  for (const auto& [seed, path] : seed_files_with(dir, ".checkpoint")) seeds.insert(seed);
+  for (const auto& [seed, path] : seed_files_with(dir, ".progress")) seeds.insert(seed);
+  for (const auto& [seed, path] : seed_files_in(dir)) seeds.erase(seed);
+  for (const int seed : seeds) {
     RunInProgress run{seed, {}};
     const std::string progress = dir + "/seed" + std::to_string(seed) + ".progress";
     if (std::filesystem::is_regular_file(progress)) {

@@ -68,10 +68,12 @@ long first_row_above(const std::vector<double>& values, double line);
 
 // The seedK.csv files directly in DIR, as (K, path), in seed order.
 std::vector<std::pair<int, std::string>> seed_files_in(const std::string& dir);
-// The runs in progress in DIR (its seedK.checkpoint files; none if DIR is none), in seed order,
-// each with what its writer keeps beside the checkpoint, if it does (the authors' harness:
-// seedK.progress, key = value lines: its settings, iterations_reached, and each logged column
-// so far as a list of numbers). A malformed progress file is a ResultsFileError naming it.
+// The runs in progress in DIR (none if DIR is none), in seed order: each seed K with a
+// seedK.checkpoint or a seedK.progress file and no seedK.csv (a clone has the progress files, not
+// the checkpoints, which are never committed), each with what its writer keeps beside the
+// checkpoint, if it does (the authors' harness: seedK.progress, key = value lines: its settings,
+// iterations_reached, and each logged column so far as a list of numbers). A malformed progress
+// file is a ResultsFileError naming it.
 struct RunInProgress {
   int seed = 0;
   std::map<std::string, std::string> progress;  // empty: none kept
