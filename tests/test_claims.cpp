@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <tuple>
 
 #include "results/claims.hpp"
@@ -690,4 +691,87 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   CHECK(find(checks, "fan50-long: its fan-in is the rule").measured.find("makes no difference at 5 seeds: the rule picks 1") !=
         std::string::npos);
   fs::remove_all(root);
+}
+
+// paper/blocks.sh reads the article's MountainCar sentences (\learns, \learnsfrom, \theirended,
+// \inprogress) out of the rows A as claims_latex writes them: the script run on the real renderer's
+// output, at each stage of their runs, so that a change to a row's wording cannot silently turn the
+// article's sentences into "??" or into a wrong count.
+TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 runs, from the rows A as rendered") {
+  const std::string root = "build/test_blocks_results", paper = "build/test_blocks";
+  fs::remove_all(root);
+  fs::remove_all(paper);
+  // A scratch copy of the article's inputs that blocks.sh reads besides claims.tex (minimal ones).
+  for (const char* d : {"/paper/generated", "/configs", "/results/runs/sweep"}) fs::create_directories(paper + d);
+  fs::copy_file("paper/blocks.sh", paper + "/paper/blocks.sh");
+  fs::copy_file("configs/experiments.mk", paper + "/configs/experiments.mk");
+  std::ofstream(paper + "/configs/x.ini") << "n = 5\n";
+  std::ofstream(paper + "/paper/settings.md") << "| setting | value |\n|---|---|\n| n | 5 |\n";
+  std::ofstream(paper + "/REPRODUCE.md") << "nothing generated\n";
+  std::ofstream(paper + "/results/final.csv") << "config,runs\n";
+  std::ofstream(paper + "/results/final_seeds.csv") << "config,seed\n";
+
+  // Ours at the paper's setting: seeds 1 and 2 of 5 learn, from rows 68 and 69.
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1",
+             [](int row, int seed) { return (seed == 1 && row >= 68) || (seed == 2 && row >= 69) ? -150.0 : -200.0; });
+  const std::string theirs = root + "/authors/authors-MountainCar-v0-n50-eta0.1";
+  fs::create_directories(theirs);
+  auto write_theirs = [&](int seed, int learns_from) {
+    std::ofstream f(theirs + "/seed" + std::to_string(seed) + ".csv");
+    f << "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds\n";
+    for (int row = 1; row <= 100; ++row)
+      f << row << "," << row * 10000 << "," << (learns_from && row >= learns_from ? -150 : -200) << ",nan,0.001,0.99,0.001,50,1.0\n";
+  };
+  // The four macros of the n = 50 setting, as blocks.sh defines them from the rendered rows.
+  auto macros = [&] {
+    std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(inputs(root)));
+    REQUIRE(testing::run_shell(paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
+    std::map<std::string, std::string> found;
+    for (const auto& line : testing::read_lines(paper + "/paper/generated/blocks.tex"))
+      for (const std::string name : {"learns:ours", "learns:theirs", "learnsfrom:ours", "learnsfrom:theirs", "theirended", "inprogress"}) {
+        const std::string head = "\\expandafter\\def\\csname " + name + ":n50-eta0.1\\endcsname{";
+        if (line.rfind(head, 0) == 0 && line.back() == '}') found[name] = line.substr(head.size(), line.size() - head.size() - 1);
+      }
+    return found;
+  };
+
+  // None of theirs has ended; seed 100 is at iteration 3.
+  std::ofstream(theirs + "/seed100.progress") << "iterations_reached = 3\nreward = -200 -200 -200\n";
+  auto m = macros();
+  CHECK(m["learns:ours"] == "not compared yet");  // (the row is not run: it quotes neither side)
+  CHECK(m["learnsfrom:ours"] == "none");
+  CHECK(m["learns:theirs"] == "none stored");
+  CHECK(m["learnsfrom:theirs"] == "none");
+  CHECK(m["theirended"] == "none of their runs there has ended yet");
+  CHECK(m["inprogress"] == "seed 100 at iteration 3 (reward -200 at its last row, never above -190 so far)");
+
+  // Seed 100 has ended and learns from iteration 71; seed 1 is at iteration 5 (a provisional row:
+  // the words after the runs in progress are not part of \inprogress).
+  fs::remove(theirs + "/seed100.progress");
+  write_theirs(100, 71);
+  std::ofstream(theirs + "/seed1.progress") << "iterations_reached = 5\nreward = -200 -200 -200 -200 -200\n";
+  m = macros();
+  CHECK(m["learns:ours"] == "2 of 5");
+  CHECK(m["learnsfrom:ours"] == "68--69");
+  CHECK(m["learns:theirs"] == "1 of 1");
+  CHECK(m["learnsfrom:theirs"] == "71");
+  CHECK(m["theirended"] == "their one run there that has ended learns (first above $-190$ at iteration 71)");
+  CHECK(m["inprogress"] == "seed 1 at iteration 5 (reward -200 at its last row, never above -190 so far)");
+
+  // The one ended run does not learn.
+  write_theirs(100, 0);
+  CHECK(macros()["theirended"] == "their one run there that has ended does not learn");
+
+  // All three ended, two learn (from iterations 71 and 80): nothing in progress.
+  fs::remove(theirs + "/seed1.progress");
+  write_theirs(1, 80);
+  write_theirs(11, 0);
+  write_theirs(100, 71);
+  m = macros();
+  CHECK(m["learns:theirs"] == "2 of 3");
+  CHECK(m["learnsfrom:theirs"] == "71--80");
+  CHECK(m["theirended"] == "of their 3 runs there that have ended, 2 learn (first above $-190$ at iterations 71--80)");
+  CHECK(m["inprogress"] == "none");
+  fs::remove_all(root);
+  fs::remove_all(paper);
 }
