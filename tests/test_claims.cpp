@@ -398,7 +398,7 @@ TEST_CASE("against the authors' code: their planned seeds are wanted, and one st
   REQUIRE(in.authors_seeds.at("authors-MountainCar-v0-n50-eta0.1") == std::vector<int>{1, 11, 100});
   const ClaimCheck one = find(evaluate_claims(in), what);
   // Ours 2 of 5 against theirs 1 of 1: Newcombe's interval on the one seed, provisional.
-  CHECK(one.verdict.rfind("inconclusive at 1 seed (", 0) == 0);
+  CHECK(one.verdict.rfind("inconclusive at 5 against 1 seed (", 0) == 0);  // (both sizes named)
   CHECK(one.verdict.find("(provisional: 1 of 3 seeds)") != std::string::npos);
   CHECK(one.measured.find("difference of shares -0.6, 95% Newcombe") == 0);
   CHECK(one.measured.find("theirs 1 of 1 (seed 100 from iteration 71)") != std::string::npos);

@@ -210,6 +210,7 @@ struct Measurement {
   Method method = Method::bootstrap;
   std::string label, detail;
   int seeds = 0;               // the fewest stored seeds of a configuration read
+  int most_seeds = 0;          // the most (a verdict on groups of unequal sizes names both)
   size_t wanted = 0;           // seeds asked for
   std::string missing;         // seeds not stored (with at least two stored: a provisional verdict)
   double sd = NAN, sd_other = NAN;  // t: the seeds' standard deviation; Welch: both groups'
@@ -234,6 +235,7 @@ Measurement prepare(const std::vector<Read>& reads, int least_seeds = 2) {
   for (const Read& r : reads) {
     if (!r.curves->complete()) missing += (missing.empty() ? "" : "; ") + r.curves->missing;
     fewest = std::min(fewest, r.curves->size());
+    m.most_seeds = std::max(m.most_seeds, r.curves->size());
     m.wanted = r.curves->wanted;
   }
   m.seeds = fewest;
@@ -361,8 +363,10 @@ std::string verdict_of(const Criterion& c, const Measurement& m) {
   } else if (c.rejects_all(m.interval)) {
     v = kFails;
   } else {
-    // ("at 1 seed": a share's comparison can stand on one seed of a group)
-    v = std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " " + (m.seeds == 1 ? m.unit.substr(0, m.unit.size() - 1) : m.unit);
+    // ("at 5 against 1 seed": a share's comparison can stand on groups of unequal sizes, one seed
+    // in one of them)
+    v = std::string(kInconclusive) + " at " + (m.most_seeds > m.seeds ? std::to_string(m.most_seeds) + " against " : "") +
+        std::to_string(m.seeds) + " " + (m.seeds == 1 ? m.unit.substr(0, m.unit.size() - 1) : m.unit);
     if (!std::isfinite(m.interval.high - m.interval.low)) {
       v += " (some resamples are unbounded: more seeds needed, how many is not estimated)";
     } else if (c.margin(m.estimate) == 0) {
