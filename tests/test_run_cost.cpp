@@ -8,7 +8,10 @@
 #include <string>
 
 #include "cli_helpers.hpp"
+#include "io/provenance.hpp"
 #include "micarl/micarl_limits.hpp"
+#include "results/registry.hpp"
+#include "results/results_table.hpp"
 
 using namespace micarl::testing;
 
@@ -61,4 +64,33 @@ TEST_CASE("the MicaRL estimate grows with the network and with fewer environment
   const double one_copy = micarl::micarl_run_seconds(s, 4);
   s.envs = 16;
   CHECK(one_copy > micarl::micarl_run_seconds(s, 4));
+}
+
+TEST_CASE("with --fan-in, the estimates match the stored fan-in runs the model's memory term was fit to") {
+  // Every fan-in configuration of the registry (its comparisons and its longer runs) that has stored
+  // runs: the estimate within 0.7 to 1.4 times the wall time of its fastest seed (the others shared
+  // the machine). Counting multiply-adds alone, the model gave a sixth to a twelfth of it.
+  const auto registry = micarl::read_registry("configs/experiments.mk");
+  std::vector<std::string> pairs = registry.words("fan_in_ablations");
+  for (const auto& env : registry.words("envs"))
+    for (const auto& pair : registry.words("long_runs." + env)) pairs.push_back(pair);
+  int compared = 0;
+  for (std::string config : pairs) {
+    config[config.find(':')] = '-';
+    const std::string dir = "results/runs/" + config;
+    if (!std::filesystem::is_directory(dir)) continue;
+    double fastest = 0;
+    for (const auto& [seed, csv] : micarl::seed_files_in(dir)) {
+      const auto provenance = micarl::read_provenance(dir + "/seed" + std::to_string(seed) + ".provenance");
+      const double wall = std::stod(provenance.at("wall_seconds"));
+      if (fastest == 0 || wall < fastest) fastest = wall;
+    }
+    if (fastest == 0) continue;
+    const double e = estimate("--config configs/" + config + ".ini");
+    INFO(config << ": estimate " << e << " s, fastest stored seed " << fastest << " s");
+    CHECK(e > 0.7 * fastest);
+    CHECK(e < 1.4 * fastest);
+    ++compared;
+  }
+  CHECK(compared >= 7);  // the CartPole, Acrobot and Pendulum comparisons and CartPole's longer run
 }

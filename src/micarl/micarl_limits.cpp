@@ -42,6 +42,15 @@ double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) 
   const double n = s.block_size, epochs = s.epochs;
   const double acting_penalty = s.envs >= 16 ? 1 : 1 + 2 * (16.0 - s.envs) / 15;  // 3 with one copy
   double per_state = 0;  // multiply-adds per collected transition, over the whole run
+  // --fan-in: the heads' passes over the whole feature store in every epoch, memory traffic that
+  // the multiply-adds do not count (a state's features read per epoch, over the whole run). Its
+  // cost per feature read is fit to the stored fan-in runs (results/runs/micarl-*-fan*, the
+  // fastest seed of each, made on a Zen 3 core without AVX-512: no fan-in run was made on the
+  // AVX-512 machine): 1.8e-9 to 2.9e-9 s over the seven configurations, 2.3e-9 their middle. In
+  // the full cascade the same reads come with the block's n multiply-adds per feature and are
+  // inside its constant.
+  constexpr double kSecondsPerFeatureStreamed = 2.3e-9;
+  double streamed = 0;
   if (s.fan_in == CascadeQNetwork::kAllUnits) {
     for (int i = 1; i <= s.iterations; ++i)
       per_state += epochs * (input_size + n * (i - 1)) * n + acting_penalty * n * n * i * static_cast<double>(i) / 2;
@@ -53,10 +62,11 @@ double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) 
       const double features = input_size + n * (i - 1), reads = input_size + std::min<double>(s.fan_in, n * (i - 1));
       acting += reads * n;
       per_state += epochs * (reads * n + features * actions) + acting_penalty * (acting + features * actions);
+      streamed += epochs * features;
     }
   }
   const double transitions = static_cast<double>(s.iterations) * s.samples;
-  return s.samples * per_state * kSecondsPerMultiplyAdd + transitions * kSecondsPerTransition;
+  return s.samples * (per_state * kSecondsPerMultiplyAdd + streamed * kSecondsPerFeatureStreamed) + transitions * kSecondsPerTransition;
 }
 
 double micarl_evaluation_bytes(const MicaRLSettings& s, int input_size, int actions, int episodes) {

@@ -26,8 +26,8 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
 // three times dearer per state with one environment copy than with 16), plus a cost per
 // transition. Its two constants fit the measured CartPole n = 10 (31 s) and Acrobot n = 50 (547 s).
 // With --fan-in the same constants over the products a fan-in block makes (and the heads'
-// products over every feature, which then no longer vanish beside the blocks'): `actions` counts
-// there only.
+// products over every feature, which then no longer vanish beside the blocks'), plus the heads'
+// memory traffic over the feature store, fit to the stored fan-in runs: `actions` counts there only.
 double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions = 3);
 
 // Bytes the evaluation episodes of one row hold at once (they run side by side): per episode an
