@@ -422,6 +422,17 @@ TEST_CASE("against the authors' code: their planned seeds are wanted, and one st
   const ClaimCheck welch = find(evaluate_claims(inputs(root)), "Acrobot n = 50, eta = 1: the authors' code reaches");
   CHECK(welch.verdict == "not run");
   CHECK(welch.measured.find("1 of 2 seeds stored; missing: " + acrobot + "/seed11.csv (make authors-runs)") == 0);
+  // Both stored: five against two is not the coverage table's five against five, and the row
+  // gives Welch's coverage at those sizes.
+  {
+    std::ofstream f(acrobot + "/seed11.csv");
+    f << "iteration,steps,reward,eval_reward,loss,entropy,kl,hidden,seconds\n";
+    for (int row = 1; row <= 20; ++row) f << row << "," << row * 10000 << ",-84,nan,0.001,0.01,0.001,50,1.0\n";
+  }
+  const ClaimCheck both = find(evaluate_claims(inputs(root)), "Acrobot n = 50, eta = 1: the authors' code reaches");
+  CHECK(both.verdict != "not run");
+  CHECK(both.measured.find("theirs -82 over 2 (Welch's interval of the difference over |their mean|); Welch's coverage at 5 "
+                           "against 2 seeds (20000 pairs of normal samples): 93.") != std::string::npos);
   fs::remove_all(root);
 }
 

@@ -227,6 +227,19 @@ TEST_CASE("Newcombe's exact coverage: the binomial sum against a simulation, and
   CHECK_THROWS(newcombe_coverage_at(5, 1, 0.0, 0.3));
 }
 
+TEST_CASE("Welch's coverage at unequal sizes: the simulation against an independent one") {
+  // numpy and scipy (200 000 pairs each, Welch-Satterthwaite degrees of freedom, t quantile):
+  // at 5 against 2, 93.50% at equal spreads and 89.55% at the lowest (theirs 4 times as spread);
+  // at 5 against 4, 95.66% and 94.35%. Here 20 000 pairs: a standard error of about 0.2%.
+  const SpreadCoverage two = welch_coverage(5, 2), four = welch_coverage(5, 4);
+  CHECK(std::fabs(two.equal_spreads - 0.9350) < 0.007);
+  CHECK(std::fabs(two.any_spread - 0.8955) < 0.007);
+  CHECK(std::fabs(four.equal_spreads - 0.9566) < 0.007);
+  CHECK(std::fabs(four.any_spread - 0.9435) < 0.007);
+  CHECK(std::fabs(welch_coverage(30, 30, 4000).equal_spreads - 0.95) < 0.012);  // large groups: the level
+  CHECK_THROWS(welch_coverage(5, 1));
+}
+
 TEST_CASE("t and Welch intervals by hand") {
   // 1..5: mean 3, s = sqrt(2.5), half-width 2.776445105 * sqrt(2.5 / 5).
   const Interval t = t_interval({1, 2, 3, 4, 5});

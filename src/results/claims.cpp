@@ -1117,7 +1117,18 @@ Measurement same_reward(const SeedCurves& ours, const AuthorsRuns& theirs, long 
   m.sd_other /= scale;
   m.detail = "ours " + fmt(mean_of(per_seed(ours, f))) + " over " + std::to_string(ours.size()) + " seeds, theirs " +
              fmt(mean_of(per_seed(theirs.curves, f))) + " over " + std::to_string(theirs.curves.size()) +
-             " (Welch's interval of the difference over |their mean|)" + in_progress_words(theirs);
+             " (Welch's interval of the difference over |their mean|)";
+  // Groups of other sizes than the coverage table's: the interval's coverage at these.
+  if (ours.size() != kCoverageSeeds || theirs.curves.size() != kCoverageSeeds) {
+    static std::map<std::pair<int, int>, SpreadCoverage> simulated;  // (seconds each: once per pair of sizes)
+    const std::pair<int, int> sizes{ours.size(), theirs.curves.size()};
+    if (!simulated.count(sizes)) simulated[sizes] = welch_coverage(sizes.first, sizes.second);
+    const SpreadCoverage c = simulated.at(sizes);
+    m.detail += "; Welch's coverage at " + std::to_string(ours.size()) + " against " + std::to_string(theirs.curves.size()) +
+                " seeds (" + std::to_string(kWelchCoverageTrials) + " pairs of normal samples): " + fmt(100 * c.equal_spreads) +
+                "% at equal spreads, at least " + fmt(100 * c.any_spread) + "% with theirs 1/4 to 4 times as spread";
+  }
+  m.detail += in_progress_words(theirs);  // (last: the article's \inprogress reads to the end)
   return m;
 }
 

@@ -99,6 +99,16 @@ struct ShareCoverage {
   double equal_shares, any_shares;
 };
 ShareCoverage newcombe_coverage(int n_a, int n_b, double level = 0.95);
+// Welch's interval's coverage at n_a against n_b seeds, by simulation (`trials` pairs of normal
+// samples from a fixed stream, the second group's spread r times the first's): at r = 1, and its
+// smallest over r = 1/4, 1/2, 1, 2, 4, for a comparison whose groups are not the coverage
+// table's. (Of the difference of means: a row that divides it by a group's mean adds that mean's
+// own error, which is not simulated.)
+struct SpreadCoverage {
+  double equal_spreads, any_spread;
+};
+constexpr int kWelchCoverageTrials = 20000;
+SpreadCoverage welch_coverage(int n_a, int n_b, int trials = kWelchCoverageTrials, double level = 0.95);
 // The tail of the expanded percentile bootstrap for a sample of n (n >= 2): Phi(-sqrt(n/(n-1))
 // t_{n-1, (1+level)/2}); 0.00095 for n = 5 at level 0.95 (against 0.025 for the plain one).
 double expanded_tail(int n, double level = 0.95);
