@@ -8,6 +8,7 @@
 #                        every iteration and resumed by running the same command again; -j2: two at once
 #   make authors-pair    ours at their MountainCar n = 10 settings, seeds 1-5 (the grid's seed 1 and four more)
 #   make authors-status  how far each planned run is (stored / checkpoint at iteration k / not started)
+#                        and, for one in progress, roughly how long it still needs (scripts/authors/time-left)
 #   make authors-openblas  Debian's OpenBLAS unpacked into build/openblas; AUTHORS_BLAS then defaults to it
 #   make test-authors    tiny runs stopped, killed and resumed against an uninterrupted one
 #
@@ -77,7 +78,10 @@ $(authors_runs): $(AUTHORS_RESULTS)/%.csv:
 	  echo "authors-runs: $@ stored"
 
 authors-status:
-	@$(foreach r,$(authors_runs),$(authors_harness) --out $r $(authors_args_$r) --status 2>&1 | tail -n 1;)
+	@$(foreach r,$(authors_runs),$(authors_harness) --out $r $(authors_args_$r) --status 2>&1 | tail -n 1; \
+	  [ -f $r ] || [ ! -f $(r:.csv=.progress) ] || { [ -f $(r:.csv=.checkpoint) ] && \
+	    $(AUTHORS_PYTHON) scripts/authors/time-left $(r:.csv=.progress) | sed 's/^[^:]*: /  /' || \
+	    echo "  its progress file has no checkpoint beside it (runs in progress keep theirs where they run): make authors-runs starts it over"; };)
 
 # Fetch their code and Gymnasium at the pinned commits (skipped when a checkout at that commit is there).
 authors-code:

@@ -135,7 +135,38 @@ def log_text(p):
         return f.read()
 
 
+def test_time_left(tmp):
+    """scripts/authors/time-left (make authors-status): the time left from a progress file."""
+    tool = os.path.join(ROOT, "scripts", "authors", "time-left")
+
+    def progress(name, total, seconds, keys=("iterations", "iterations_reached", "seconds")):
+        path = os.path.join(tmp, name)
+        values = {"iterations": total, "iterations_reached": len(seconds), "seconds": " ".join(map(str, seconds))}
+        with open(path, "w") as f:
+            f.write("env_id = CartPole-v1\n" + "".join(f"{k} = {values[k]}\n" for k in keys))
+        return path
+
+    def told(path):
+        p = subprocess.run([PY, tool, path], capture_output=True, text=True)
+        return p.returncode, p.stdout.strip(), p.stderr.strip()
+
+    linear = progress("linear.progress", 20, [10 * i for i in range(1, 11)])
+    rc, out, _ = told(linear)
+    check("time-left: seconds growing by 10 each, 10 of 20 done: the rest of the line, 10 x (11 + ... + 20) s",
+          rc == 0 and out == f"{linear}: about 26 min left (iteration 10 of 20; iterations 6-10 took 60-100 s, "
+          "each about 10.0 s longer than the one before)", out)
+    slowed = progress("slowed.progress", 20, [10 * i if i != 8 else 800 for i in range(1, 11)])
+    rc, out, _ = told(slowed)
+    check("time-left: one iteration slowed tenfold does not tilt the line", rc == 0 and "about 26 min left" in out, out)
+    done = progress("done.progress", 3, [5, 6, 7])
+    check("time-left: a run at its last iteration", told(done)[1] == f"{done}: every iteration done (3 of 3)", told(done)[1])
+    broken = progress("broken.progress", 20, [1, 2], keys=("iterations", "iterations_reached"))
+    rc, _, err = told(broken)
+    check("time-left: a progress file without seconds is an error naming it (exit 2)", rc == 2 and broken in err, err)
+
+
 def run_tests(code, gym, tmp):
+    test_time_left(tmp)
     j = lambda *p: os.path.join(tmp, *p)
 
     # 1. One uninterrupted run: the reference.
