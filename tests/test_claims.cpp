@@ -431,7 +431,7 @@ TEST_CASE("against the authors' code: their planned seeds are wanted, and one st
   }
   const ClaimCheck both = find(evaluate_claims(inputs(root)), "Acrobot n = 50, eta = 1: the authors' code reaches");
   CHECK(both.verdict != "not run");
-  CHECK(both.measured.find("theirs -82 over 2 (Welch's interval of the difference over |their mean|); Welch's coverage at 5 "
+  CHECK(both.measured.find("theirs -82 over 2 (Welch's interval of the difference over |their mean|); Welch's coverage of the difference at 5 "
                            "against 2 seeds (20000 pairs of normal samples): 93.") != std::string::npos);
   fs::remove_all(root);
 }

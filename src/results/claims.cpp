@@ -1124,7 +1124,7 @@ Measurement same_reward(const SeedCurves& ours, const AuthorsRuns& theirs, long 
     const std::pair<int, int> sizes{ours.size(), theirs.curves.size()};
     if (!simulated.count(sizes)) simulated[sizes] = welch_coverage(sizes.first, sizes.second);
     const SpreadCoverage c = simulated.at(sizes);
-    m.detail += "; Welch's coverage at " + std::to_string(ours.size()) + " against " + std::to_string(theirs.curves.size()) +
+    m.detail += "; Welch's coverage of the difference at " + std::to_string(ours.size()) + " against " + std::to_string(theirs.curves.size()) +
                 " seeds (" + std::to_string(kWelchCoverageTrials) + " pairs of normal samples): " + fmt(100 * c.equal_spreads) +
                 "% at equal spreads, at least " + fmt(100 * c.any_spread) + "% with theirs 1/4 to 4 times as spread";
   }
