@@ -78,7 +78,8 @@ echo '\newcommand{\verdicts}[2]{\csname verdicts:#1\endcsname{#2}}'
 # from the row's statement); "none stored" while the row is not run. \inprogress{SETTING}: their
 # runs in progress there as the row quotes them ("seed 100 at iteration 45 (...)"), or "none".
 # \theirended{SETTING}: "of their 5 runs there that have ended, 3 learn (first above $-190$ at
-# iterations 50--72)", "their one run there that has ended does not learn", or none ended yet.
+# iterations 50--72)", "none of their 2 runs there that have ended learns", "their one run there
+# that has ended does not learn", or none ended yet.
 awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
      inside && /^\\bottomrule/ { inside = 0 }
      inside && /^A & MountainCar n = / {
@@ -109,7 +110,8 @@ awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
        if (match(f[4], /theirs [0-9]+ of [0-9]+/)) {
          split(substr(f[4], RSTART + 7, RLENGTH - 7), c, " of ")
          ended = (c[2] + 0 == 1 ? "their one run there that has ended " (c[1] + 0 ? "learns" : "does not learn") \
-                                : "of their " c[2] " runs there that have ended, " c[1] " learn") \
+                  : c[1] + 0 == 0 ? "none of their " c[2] " runs there that have ended learns" \
+                                  : "of their " c[2] " runs there that have ended, " c[1] " learn") \
                  (c[1] + 0 == 0 ? "" : " (first above $-190$ at iteration" (lo == hi ? " " lo : "s " lo "--" hi) ")")
        }
        printf "\\expandafter\\def\\csname theirended:%s\\endcsname{%s}\n", s, ended

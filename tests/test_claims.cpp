@@ -773,6 +773,10 @@ TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 
   write_theirs(100, 0);
   CHECK(macros()["theirended"] == "their one run there that has ended does not learn");
 
+  // Two ended, neither learns.
+  write_theirs(1, 0);
+  CHECK(macros()["theirended"] == "none of their 2 runs there that have ended learns");
+
   // All three ended, two learn (from iterations 71 and 80): nothing in progress.
   fs::remove(theirs + "/seed1.progress");
   write_theirs(1, 80);
