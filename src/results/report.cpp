@@ -62,6 +62,11 @@ std::string joined(const std::vector<std::string>& words, const std::string& sep
   for (const auto& w : words) s += (s.empty() ? "" : separator) + w;
   return s;
 }
+std::string joined(const std::vector<int>& numbers, const std::string& separator) {
+  std::vector<std::string> words;
+  for (int x : numbers) words.push_back(std::to_string(x));
+  return joined(words, separator);
+}
 
 // "| a | b |\n".
 std::string row(const std::vector<std::string>& cells) { return "| " + joined(cells, " | ") + " |\n"; }
@@ -402,8 +407,8 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
   if (dirs.empty()) return md + row({"none stored yet (`make authors-runs`)", kMissing, "0", kMissing, kMissing, kMissing,
                                      kMissing, kMissing, kMissing});
   for (const auto& dir : dirs) {
-    std::vector<std::string> seeds, finals, first_learning;
-    std::vector<int> seed_ids;
+    std::vector<std::string> finals, first_learning;
+    std::vector<int> seeds;
     std::vector<double> wall, cpu;
     std::string settings = kMissing, iterations = kMissing;
     bool mountain_car = false;
@@ -420,8 +425,7 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
       settings = "`" + env + "`, n = " + n + ", eta = " + eta;
       mountain_car = env == "MountainCar-v0";
       iterations = std::to_string(run.values("reward").size());
-      seeds.push_back(std::to_string(seed));
-      seed_ids.push_back(seed);
+      seeds.push_back(seed);
       finals.push_back(std::to_string(seed) + ": " + number(final_value(run, "reward")));
       const long first = first_row_above(run, "reward", kMountainCarLearnsAbove);
       first_learning.push_back(std::to_string(seed) + ": " + (first ? std::to_string(first) : "never"));
@@ -440,10 +444,8 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
     // The seeds the registry's authors_plan gives this folder, beside those stored.
     std::string stored = seeds.empty() ? "none" : joined(seeds, ", ");
     if (const auto plan = s.inputs.authors_seeds.find(dir.filename().string()); plan != s.inputs.authors_seeds.end()) {
-      std::vector<std::string> planned;
-      for (int seed : plan->second) planned.push_back(std::to_string(seed));
-      stored += authors_seeds_not_stored(s.inputs, plan->first, seed_ids).empty() ? " (all planned)"
-                                                                                   : " (of " + joined(planned, ", ") + ")";
+      stored += authors_seeds_not_stored(s.inputs, plan->first, seeds).empty() ? " (all planned)"
+                                                                                : " (of " + joined(plan->second, ", ") + ")";
     }
     md += row({"`" + dir.filename().string() + "`", settings, stored, iterations,
                finals.empty() ? kMissing : joined(finals, "; "),
