@@ -304,30 +304,6 @@ ShareCoverage newcombe_coverage(int n_a, int n_b, double level) {
   return c;
 }
 
-namespace {
-double standard_normal(Rng& rng);
-}  // namespace
-
-SpreadCoverage welch_coverage(int n_a, int n_b, int trials, double level) {
-  if (n_a < 2 || n_b < 2 || trials < 1) throw std::invalid_argument("welch_coverage: two groups of at least two values, trials >= 1");
-  SpreadCoverage c{1, 1};
-  Rng rng(kCoverageSeed);
-  std::vector<double> x(n_a), y(n_b);
-  for (const double r : {0.25, 0.5, 1.0, 2.0, 4.0}) {
-    int hits = 0;
-    for (int t = 0; t < trials; ++t) {
-      for (auto& v : x) v = standard_normal(rng);
-      for (auto& v : y) v = r * standard_normal(rng);
-      const Interval i = welch_interval(x, y, level);
-      hits += i.low <= 0 && 0 <= i.high;  // both means 0
-    }
-    const double share = static_cast<double>(hits) / trials;
-    c.any_spread = std::min(c.any_spread, share);
-    if (r == 1.0) c.equal_spreads = share;
-  }
-  return c;
-}
-
 double expanded_tail(int n, double level) {
   if (n < 2) throw std::invalid_argument("expanded_tail: fewer than two values");
   const double nn = n;
@@ -377,6 +353,25 @@ void bootstrap_both(const std::vector<double>& x, const std::vector<double>* y, 
 bool covers(const Interval& i, double truth) { return i.low <= truth && truth <= i.high; }
 
 }  // namespace
+
+SpreadCoverage welch_coverage(int n_a, int n_b, int trials, double level) {
+  if (n_a < 2 || n_b < 2 || trials < 1) throw std::invalid_argument("welch_coverage: two groups of at least two values, trials >= 1");
+  SpreadCoverage c{1, 1};
+  Rng rng(kCoverageSeed);
+  std::vector<double> x(n_a), y(n_b);
+  for (const double r : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+    int hits = 0;
+    for (int t = 0; t < trials; ++t) {
+      for (auto& v : x) v = standard_normal(rng);
+      for (auto& v : y) v = r * standard_normal(rng);
+      hits += covers(welch_interval(x, y, level), 0.0);  // both means 0
+    }
+    const double share = static_cast<double>(hits) / trials;
+    c.any_spread = std::min(c.any_spread, share);
+    if (r == 1.0) c.equal_spreads = share;
+  }
+  return c;
+}
 
 CoverageStudy coverage_study(int trials, int seeds, int resamples, std::uint64_t seed) {
   if (trials < 1 || seeds < 2 || resamples < 1) throw std::invalid_argument("coverage_study: bad sizes");
