@@ -47,9 +47,8 @@ double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) 
   // cost per feature read is fit to the stored fan-in runs (results/runs/micarl-*-fan*, the
   // fastest seed of each, made on a Zen 3 core without AVX-512: no fan-in run was made on the
   // AVX-512 machine; they ran two at a time, sharing the memory bandwidth): 1.8e-9 to 2.9e-9 s
-  // over the seven configurations, 2.3e-9 their middle. In
-  // the full cascade the same reads come with the block's n multiply-adds per feature and are
-  // inside its constant.
+  // over the seven configurations, 2.3e-9 their middle. In the full cascade the same reads come
+  // with the block's n multiply-adds per feature and are inside its constant.
   constexpr double kSecondsPerFeatureStreamed = 2.3e-9;
   double streamed = 0;
   if (s.fan_in == CascadeQNetwork::kAllUnits) {
