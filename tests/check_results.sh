@@ -23,11 +23,14 @@ trap 'rm -rf "$scratch"' EXIT
 # `isa` line. Not the -march name: GCC 12 resolves -march=native to "znver3" on a Zen 3 and on a
 # Zen 5 alike, and only the second has AVX-512 (and so the AVX-512 kernels). Older provenance files
 # list only these extensions in their isa line, newer ones every extension: the comparison keeps
-# these. A file without an isa line falls back on its march.
+# these, in one fixed order: older files list them in another (avx2+fma, not fma+avx2), and the
+# order says nothing about the arithmetic. A file without an isa line falls back on its march.
 target_of() { awk -F' = ' '$1 == "compiler" { c = $2 } $1 == "march" { m = $2 } $1 == "isa" { i = $2 }
   END { if (i == "") { print m " (" c ")"; exit }
         n = split(i, ext, "+"); t = ext[1]
-        for (k = 2; k <= n; k++) if (ext[k] ~ /^(sse4\.2|avx2|fma|avx512(f|bw|dq|vl|bf16))$/) t = t "+" ext[k]
+        for (k = 2; k <= n; k++) has[ext[k]] = 1
+        split("sse4.2 fma avx2 avx512f avx512vl avx512bw avx512dq avx512bf16", kept, " ")
+        for (k = 1; k in kept; k++) if (kept[k] in has) t = t "+" kept[k]
         print t " (" c ")" }'; }
 binary_target=$("$micarl" build-info | target_of)
 same=0 differ=0 skipped=0

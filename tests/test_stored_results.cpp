@@ -70,6 +70,17 @@ TEST_CASE("check-results names the first row that differs, exits 1, and skips an
   { std::ofstream(dir + "/seed1.provenance") << std::string(provenance).replace(isa, own.size(), shorter); }
   CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") != 0);
   CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
+  // Nor is the order they are listed in: older files have avx2+fma, newer ones fma+avx2.
+  std::string reordered = own;
+  const std::size_t fma = reordered.find("+fma"), avx2 = reordered.find("+avx2");
+  if (fma != std::string::npos && avx2 != std::string::npos) {
+    reordered.erase(avx2, 5);
+    reordered.insert(reordered.find("+fma"), "+avx2");  // now ...+avx2+fma...
+    CHECK(reordered != own);
+    { std::ofstream(dir + "/seed1.provenance") << std::string(provenance).replace(isa, own.size(), reordered); }
+    CHECK(run_shell("tests/check_results.sh build/micarl " + dir + "/seed1.csv:3 >build/test_check_results/out 2>&1") != 0);
+    CHECK(read_text("build/test_check_results/out").find(dir + "/seed1.csv: differs from row 2") != std::string::npos);
+  }
   fs::remove_all("build/test_check_results");
 }
 
