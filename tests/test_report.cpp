@@ -491,3 +491,35 @@ TEST_CASE("ablations' wall time: each side's mean from the provenance, a ratio o
   CHECK_THROWS_WITH_AS(evaluate_ablations(in), doctest::Contains(missing.c_str()), std::invalid_argument);
   fs::remove_all(root);
 }
+
+TEST_CASE("status: the runs outside the grid without eval_end, and the later seeds of make runs that are stored") {
+  const std::string root = "build/test_report_status";
+  fs::remove_all(root);
+  ClaimInputs in = inputs();
+  in.results_dir = root;
+  const std::vector<AblationCheck> none;
+  const auto render = [&] { return render_block("status", {}, {{}, none, in}); };
+  // One header line is all the block reads.
+  const auto write = [&](const std::string& config, int seed, bool with_eval_end) {
+    fs::create_directories(root + "/runs/" + config);
+    std::ofstream(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv")
+        << RunLog::header(config.rfind("dqn", 0) == 0 ? RunSchema::baseline : RunSchema::micarl, with_eval_end) << "\n";
+  };
+  fs::create_directories(root + "/runs");
+  CHECK(render() == "Of the 0 runs stored outside the grid, 0 have no `eval_end` column (`make eval-end` runs them again). "
+                    "Of the 100 runs of seeds 6-10 of `make runs` (20 configurations), 0 are stored.\n");
+  write("micarl-CartPole-v1-n10-eta0.1", 1, true);
+  write("micarl-CartPole-v1-n10-eta0.1", 2, false);
+  write("sweep/micarl-CartPole-v1-n10-eta0.1-E64", 1, false);  // the grid: not counted
+  write("dqn-CartPole-v1", 6, true);                            // a later seed of make runs
+  write("micarl-Acrobot-v1-n10-eta1", 7, true);                 // one of Fig. 5's n, a later seed
+  write("micarl-CartPole-v1-n10-eta0.1-envs1", 6, false);      // an ablation: not make runs' seed 6
+  CHECK(render() == "Of the 5 runs stored outside the grid, 2 have no `eval_end` column (`make eval-end` runs them again). "
+                    "Of the 100 runs of seeds 6-10 of `make runs` (20 configurations), 2 are stored.\n");
+  fs::remove(root + "/runs/micarl-CartPole-v1-n10-eta0.1-envs1/seed6.csv");
+  write("micarl-Acrobot-v1-n10-eta1", 8, true);
+  CHECK(render() == "Of the 5 runs stored outside the grid, 1 has no `eval_end` column (`make eval-end` runs it again). "
+                    "Of the 100 runs of seeds 6-10 of `make runs` (20 configurations), 3 are stored.\n");
+  CHECK_THROWS_WITH_AS(render_block("status", {"x"}, {{}, none, in}), "status takes no arguments (got 'x')", std::invalid_argument);
+  fs::remove_all(root);
+}

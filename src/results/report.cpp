@@ -303,6 +303,49 @@ std::string cost_block(const Args& args, const ReportSources& s) {
   return md + "\n";
 }
 
+// status: how far the re-runs that the verdicts wait for have come. The stored runs outside the
+// grid that have no eval_end column (what `make eval-end` runs again: the grid keeps its files),
+// and the later seeds (the registry's more_seeds) of `make runs`' configurations that are stored.
+std::string status_block(const Args& args, const ReportSources& s) {
+  takes_no_arguments("status", args);
+  const auto grid = grid_classes(s.inputs);
+  int outside = 0, without = 0;
+  for (const auto& [config, files] : stored_configurations(s.inputs.results_dir + "/runs")) {
+    if (grid.count(config)) continue;
+    for (const auto& file : files) {
+      ++outside;
+      std::ifstream in(file.second);
+      std::string first;
+      std::getline(in, first);
+      const bool has = first.size() >= 9 && first.compare(first.size() - 9, 9, ",eval_end") == 0;
+      without += !has;
+    }
+  }
+  // `make runs`' configurations (the Makefile's MAIN_CONFIGS and N_CONFIGS, from the same registry).
+  std::vector<std::string> configs;
+  const auto add = [&configs](const std::string& c) {
+    if (std::find(configs.begin(), configs.end(), c) == configs.end()) configs.push_back(c);
+  };
+  for (const auto& env : s.inputs.envs) {
+    add("micarl-" + env + "-" + s.inputs.best.at(env));
+    for (const auto& b : s.inputs.baselines) add(b + "-" + env);
+    for (int n : s.inputs.figure_n) add("micarl-" + env + "-n" + std::to_string(n) + "-eta" + s.inputs.best_eta.at(env));
+  }
+  int later = 0, later_stored = 0;
+  for (const auto& c : configs)
+    for (int seed : s.inputs.later_seeds) {
+      ++later;
+      later_stored += stored(run_path(s, c, seed, ".csv"));
+    }
+  const auto& more = s.inputs.later_seeds;
+  const bool run_of_seeds = !more.empty() && more.back() - more.front() + 1 == static_cast<int>(more.size());
+  const std::string seeds = run_of_seeds ? std::to_string(more.front()) + "-" + std::to_string(more.back()) : joined(more, ", ");
+  return "Of the " + runs_word(outside) + " stored outside the grid, " + std::to_string(without) +
+         (without == 1 ? " has" : " have") + " no `eval_end` column (`make eval-end` runs " + (without == 1 ? "it" : "them") +
+         " again). Of the " + runs_word(later) + " of seeds " + seeds + " of `make runs` (" + std::to_string(configs.size()) +
+         " configurations), " + std::to_string(later_stored) + (later_stored == 1 ? " is" : " are") + " stored.\n";
+}
+
 // ablations: the package's own choices against the authors', the table of results/claims.md.
 // With arguments, only the pairs whose variant's suffix begins with one of them (`ablations fan`:
 // the fan-in comparisons).
@@ -517,7 +560,7 @@ const std::map<std::string, Renderer>& renderers() {
                                                          {"ablations", ablations_block},
                                                          {"anchors", anchors_block},
                                                          {"authors-runs", authors_runs_block},
-                                                         {"bench", bench_block}};
+                                                         {"bench", bench_block}, {"status", status_block}};
   return kinds;
 }
 
