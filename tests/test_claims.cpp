@@ -238,7 +238,16 @@ TEST_CASE("C2 is judged on the paper's curves and like for like") {
   // eval_end, the like-for-like column of the re-made runs: not in these files, so not run, saying why.
   const ClaimCheck& end = find(checks, "Acrobot-v1: MicaRL about as good as DQN (like for like: eval_end");
   CHECK(end.verdict == "not run");
-  CHECK(end.measured.find("have no column eval_end yet") != std::string::npos);
+  CHECK(end.measured.find("5 of the 5 stored runs of dqn-Acrobot-v1 have no column eval_end yet") != std::string::npos);
+  // Four of DQN's seeds re-made with it: one run is left, named in the singular.
+  for (int seed = 2; seed <= 5; ++seed) {
+    std::ofstream f(root + "/runs/dqn-Acrobot-v1/seed" + std::to_string(seed) + ".csv");
+    f << RunLog::header(RunSchema::micarl, true) << "\n";
+    for (int row = 1; row <= 100; ++row) f << row << "," << row * 10000 << "," << -80 - seed << "," << -80 - seed << ",1,0.5,0.01,10,1.0," << -80 - seed << "\n";
+  }
+  const auto later = evaluate_claims(inputs(root));
+  const ClaimCheck& one = find(later, "Acrobot-v1: MicaRL about as good as DQN (like for like: eval_end");
+  CHECK(one.measured.find("1 of the 5 stored runs of dqn-Acrobot-v1 has no column eval_end yet") != std::string::npos);
   // Welch's interval of a difference of means: MicaRL (-80 - seed) against A2C (missing): not run.
   CHECK(find(checks, "Acrobot-v1: MicaRL clearly better than A2C (the paper's").verdict == "not run");
   fs::remove_all(root);

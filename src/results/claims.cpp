@@ -251,7 +251,7 @@ Measurement prepare(const std::vector<Read>& reads, int least_seeds = 2) {
       for (const auto& s : r.curves->seeds) without += !has_column(s, column);
       if (without)
         m.not_run = std::to_string(without) + " of the " + std::to_string(r.curves->size()) + " stored runs of " +
-                    r.curves->config + " have no column " + column +
+                    r.curves->config + (without == 1 ? " has" : " have") + " no column " + column +
                     (column == "eval_end" ? " yet (it waits for the runs re-made with it)" : "");
     }
   return m;
