@@ -18,6 +18,7 @@
 #   \costall, \costnote  the "all" row of the cost table and the line under it
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
+#   \runstatus      REPRODUCE.md's status line: the runs without eval_end, the seeds 6-10 stored
 #   counts: \runsStored \runsAvx \evalEndMissing \gridSettings \gridN \gridEta \gridE
 #           \mainSeeds \authorsCartPoleSeeds
 set -euo pipefail
@@ -186,6 +187,11 @@ awk 'function tex(s) { gsub(/%/, "\\%", s); gsub(/\|/, "\\textbar{}", s); return
               rows = rows row (++count == 1 ? " \\\\ \\midrule\n" : " \\\\\n"); next }
      { note = note tex($0) " " }
      END { printf "\\newcommand{\\coveragetable}{%%\n\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.4\\linewidth-2\\tabcolsep\\relax}*{3}{>{\\raggedright\\arraybackslash}p{\\dimexpr 0.2\\linewidth-2\\tabcolsep\\relax}}@{}}\n\\toprule %s\\bottomrule\n\\end{longtable}\n%s}\n", rows, note }' REPRODUCE.md
+# \runstatus: REPRODUCE.md's status line (make claims writes it): the runs still without the
+# eval_end column and the seeds 6-10 stored, as one sentence.
+status=$(awk '/^<!-- begin generated: status -->/ { inside = 1; next } /^<!-- end generated -->/ { inside = 0 } inside && NF' REPRODUCE.md |
+  sed -e 's/`\([^`]*\)`/\\texttt{\1}/g' -e 's/_/\\_/g' -e 's/seeds \([0-9]*\)-\([0-9]*\)/seeds \1--\2/g')
+echo "\\newcommand{\\runstatus}{$status}"
 echo "\\newcommand{\\settingsRows}{$(awk '/^## 12\./ { stop = 1 } !stop && /^\| / && !/^\|---/ && !/^\| (setting|column) \|/' paper/settings.md | wc -l)}"
 
 # --- Counts from the stored runs -----------------------------------------------------------------
