@@ -523,3 +523,51 @@ TEST_CASE("status: the runs outside the grid without eval_end, and the later see
   CHECK_THROWS_WITH_AS(render_block("status", {"x"}, {{}, none, in}), "status takes no arguments (got 'x')", std::invalid_argument);
   fs::remove_all(root);
 }
+
+TEST_CASE("changes: like-for-like verdicts beside the other protocols', and the verdicts ten seeds change") {
+  const ClaimInputs in = inputs();
+  const std::vector<AblationCheck> none;
+  const auto check = [](const std::string& claim, const std::string& what, const std::string& verdict,
+                        const std::string& verdict10 = "not run (seeds 6-10 not stored)") {
+    ClaimCheck c;
+    c.claim = claim;
+    c.what = what;
+    c.verdict = verdict;
+    c.verdict10 = verdict10;
+    return c;
+  };
+  const std::vector<ClaimCheck> checks = {
+      check("C1", "X: A above B (the paper's curves: ...)", "holds", "holds"),
+      check("C1", "X: A above B (like for like: eval_end, ...)", "inconclusive at 5 seeds (6 seeds would decide it)",
+            "does not hold"),
+      check("C2", "Y: A steadier than B (the paper's curves: ...)", "does not hold"),
+      check("C2", "Y: A steadier than B (each one's evaluation reward, its own protocol)", "does not hold"),
+      check("C2", "Y: A steadier than B (like for like: eval_end, ...)", "does not hold"),
+      check("C2", "Y: B falls back (eval_end)", "not run"),
+      check("C2", "Y: B falls back", "holds"),
+      check("C3", "Z: learns nothing", "inconclusive at 5 seeds", "as at seeds 1-5 (one seed)"),
+      check("L", "W: longer", "holds", "holds"),
+  };
+  const std::string protocol = render_block("changes", {"protocol"}, {checks, none, in});
+  CHECK(protocol ==
+        "| claim | statement | on the paper's curves | on each one's own evaluation reward | like for like (eval_end) | changed |\n"
+        "|---|---|---|---|---|---|\n"
+        "| C1 | X: A above B | holds | – | inconclusive | **yes** |\n"
+        "| C2 | Y: A steadier than B | does not hold | does not hold | does not hold | no |\n"
+        "| C2 | Y: B falls back | – | holds | not run | – |\n"
+        "\n2 of the 3 like-for-like checks are made; 1 of them gives another verdict than the same statement on the paper's "
+        "curves or on each one's own evaluation reward.\n");
+  // At seeds 1-10: C1's like-for-like check changes kind, C1's first does not; the grid's and the
+  // longer runs' (no seeds 6-10) are not counted.
+  CHECK(render_block("changes", {"seeds"}, {checks, none, in}) ==
+        "| claim | statement | at seeds 1-5 | at seeds 1-10 |\n|---|---|---|---|\n"
+        "| C1 | X: A above B (like for like: eval_end, ...) | **inconclusive at 5 seeds (6 seeds would decide it)** | **does not hold** |\n"
+        "\n2 checks are made at seeds 1-10; 1 of them changes its verdict (above).\n");
+  const std::vector<ClaimCheck> five = {checks[2], checks[3]};
+  CHECK(render_block("changes", {"seeds"}, {five, none, in}) == "No check is made at seeds 1-10 yet (seeds 6-10 are not all stored).\n");
+  CHECK(render_block("changes", {"protocol"}, {five, none, in}) ==
+        "| claim | statement | on the paper's curves | on each one's own evaluation reward | like for like (eval_end) | changed |\n"
+        "|---|---|---|---|---|---|\n\n0 of the 0 like-for-like checks are made (their runs have no eval_end column yet).\n");
+  CHECK_THROWS_WITH_AS(render_block("changes", {}, {checks, none, in}), "changes takes protocol or seeds (changes protocol)",
+                       std::invalid_argument);
+}

@@ -138,6 +138,81 @@ std::string verdicts_block(const Args& args, const ReportSources& s) {
   return claims_table_markdown(s.checks, args);
 }
 
+// The kind of a verdict, its explanation dropped: holds, does not hold, inconclusive or not run.
+std::string verdict_kind(const std::string& verdict) {
+  for (const char* kind : {"holds", "does not hold", "inconclusive"})
+    if (verdict.rfind(kind, 0) == 0) return kind;
+  return "not run";
+}
+
+// A statement without the protocol in its parentheses ("CartPole: MicaRL oscillates less than DQN").
+std::string statement_base(const std::string& what) { return what.substr(0, what.find(" (")); }
+
+// A table cell: a "|" of the text escaped, so that it does not end the cell.
+std::string escaped_cell(const std::string& text) {
+  std::string out;
+  for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
+}
+
+// changes protocol: each like-for-like check (on eval_end) beside the checks of the same statement
+// on the paper's curves and on each algorithm's own evaluation reward, at seeds 1-5: which verdicts
+// one evaluation protocol for every algorithm changes. changes seeds: the checks whose verdict at
+// seeds 1-10 is of another kind than at seeds 1-5.
+std::string changes_block(const Args& args, const ReportSources& s) {
+  if (args.size() != 1 || (args[0] != "protocol" && args[0] != "seeds"))
+    throw std::invalid_argument("changes takes protocol or seeds (changes protocol)");
+  std::string md;
+  if (args[0] == "protocol") {
+    md = header({"claim", "statement", "on the paper's curves", "on each one's own evaluation reward", "like for like (eval_end)", "changed"});
+    int like = 0, made = 0, changed = 0;
+    for (const auto& c : s.checks) {
+      if (c.what.find("eval_end") == std::string::npos) continue;
+      ++like;
+      const std::string base = statement_base(c.what);
+      std::string paper = kMissing, own = kMissing;
+      for (const auto& d : s.checks) {
+        if (d.claim != c.claim || d.what.find("eval_end") != std::string::npos || statement_base(d.what) != base) continue;
+        (d.what.find("the paper's curves") != std::string::npos ? paper : own) = verdict_kind(d.verdict);
+      }
+      const std::string end = verdict_kind(c.verdict);
+      std::string differs = kMissing;
+      if (end != "not run") {
+        ++made;
+        const bool other = (paper != kMissing && paper != end) || (own != kMissing && own != end);
+        changed += other;
+        differs = other ? "**yes**" : "no";
+      }
+      md += row({c.claim, escaped_cell(base), paper, own, end, differs});
+    }
+    md += "\n" + std::to_string(made) + " of the " + std::to_string(like) + " like-for-like checks are made" +
+          (made ? "; " + std::to_string(changed) + " of them " + (changed == 1 ? "gives" : "give") +
+                      " another verdict than the same statement on the paper's curves or on each one's own evaluation reward"
+                : std::string(" (their runs have no eval_end column yet)")) +
+          ".\n";
+    return md;
+  }
+  md = header({"claim", "statement", "at seeds 1-5", "at seeds 1-10"});
+  int made = 0, changed = 0;
+  for (const auto& c : s.checks) {
+    if (c.claim == "L" || c.verdict10.rfind("as at seeds 1-5", 0) == 0) continue;  // no seeds 6-10 (the longer runs, the grid)
+    const std::string ten = verdict_kind(c.verdict10);
+    if (ten == "not run") continue;
+    ++made;
+    if (ten == verdict_kind(c.verdict)) continue;
+    ++changed;
+    md += row({c.claim, escaped_cell(c.what), "**" + escaped_cell(c.verdict) + "**", "**" + escaped_cell(c.verdict10) + "**"});
+  }
+  if (!changed) md = "";
+  md += (md.empty() ? "" : "\n") + std::string(made ? std::to_string(made) + (made == 1 ? " check is" : " checks are") +
+                                                          " made at seeds 1-10; " + std::to_string(changed) + " of them " +
+                                                          (changed == 1 ? "changes its" : "change their") + " verdict" +
+                                                          (changed ? " (above)" : "")
+                                                    : std::string("No check is made at seeds 1-10 yet (seeds 6-10 are not all stored)")) +
+        ".\n";
+  return md;
+}
+
 // coverage: the coverage study of the intervals, as results/claims.md ends with it.
 std::string coverage_block(const Args& args, const ReportSources& s) {
   takes_no_arguments("coverage", args);
@@ -560,7 +635,8 @@ const std::map<std::string, Renderer>& renderers() {
                                                          {"ablations", ablations_block},
                                                          {"anchors", anchors_block},
                                                          {"authors-runs", authors_runs_block},
-                                                         {"bench", bench_block}, {"status", status_block}};
+                                                         {"bench", bench_block}, {"status", status_block},
+                                                         {"changes", changes_block}};
   return kinds;
 }
 
