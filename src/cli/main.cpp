@@ -24,6 +24,7 @@
 #include "io/checkpoint.hpp"
 #include "results/claims.hpp"
 #include "common/input_checks.hpp"
+#include "common/product_blocking.hpp"
 #include "io/provenance.hpp"
 #include "environment.hpp"
 #include "cli/replay.hpp"
@@ -300,6 +301,9 @@ int run_command(int argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace micarl;
   if (argc < 2) return usage();
+  // The same bytes on every machine that runs this binary: Eigen's product blocks no longer
+  // follow this CPU's cache (src/common/product_blocking.hpp).
+  pin_product_blocking();
   // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like a full disk,
   // instead of killing the process with SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -1,5 +1,7 @@
 #include "io/provenance.hpp"
 
+#include <Eigen/Core>
+
 #include <cerrno>
 #include <cstdio>
 #include <ctime>
@@ -9,6 +11,7 @@
 
 #include "common/cpu_check.hpp"
 #include "common/input_checks.hpp"
+#include "common/product_blocking.hpp"
 
 // Set by the Makefile for this file only (src/io/provenance.o is rebuilt whenever build/source-id
 // changes: a commit, an edit): the source's commit and state, a hash of the source files, the
@@ -113,7 +116,9 @@ std::string build_info_text() {
 #endif
       << "cxxflags = " << MICARL_CXXFLAGS << "\n"
       << "march = " << MICARL_MARCH << "\n"
-      << "isa = " << build_isa() << "\n";
+      << "isa = " << build_isa() << "\n"
+      // The L1 size Eigen's products block by (src/common/product_blocking.hpp: main pins it).
+      << "eigen_l1_cache = " << Eigen::l1CacheSize() << (product_blocking_pinned() ? " (pinned)" : " (this CPU's, not pinned)") << "\n";
   return out.str();
 }
 
