@@ -111,14 +111,43 @@ const std::string kBest = "--best CartPole-v1=n10-eta0.1 Acrobot-v1=n50-eta1 Pen
 
 TEST_CASE("final-values: mean ± std and each seed's final reward, '3 of 5' seeds, 'not run', '–' for a NaN column") {
   CHECK(rendered("final-values", {"micarl-CartPole-v1-n10-eta0.1", "dqn-CartPole-v1", "a2c-CartPole-v1"}) ==
-        "| configuration | seeds | final reward: mean ± std | per seed | final evaluation reward | final loss | final "
+        "| configuration | seeds | final reward: mean ± std | per seed | final evaluation reward | final eval_end | final loss | final "
         "entropy | final KL |\n"
-        "|---|---|---|---|---|---|---|---|\n"
-        "| `micarl-CartPole-v1-n10-eta0.1` | 5 | 403 ± 1.4 | 401, 402, 403, 404, 405 | 300 ± 0 | 0.25 ± 0 | 0.5 ± 0 | 0.125 ± 0 |\n"
-        "| `dqn-CartPole-v1` | 3 of 5 | 233.3 ± 1.2e+02 | 100, 200, –, 400, – | 200 ± 0 | 0.25 ± 0 | – | – |\n"
-        "| `a2c-CartPole-v1` | not run | not run | not run | not run | not run | not run | not run |\n");
+        "|---|---|---|---|---|---|---|---|---|\n"
+        "| `micarl-CartPole-v1-n10-eta0.1` | 5 | 403 ± 1.4 | 401, 402, 403, 404, 405 | 300 ± 0 | – | 0.25 ± 0 | 0.5 ± 0 | 0.125 ± 0 |\n"
+        "| `dqn-CartPole-v1` | 3 of 5 | 233.3 ± 1.2e+02 | 100, 200, –, 400, – | 200 ± 0 | – | 0.25 ± 0 | – | – |\n"
+        "| `a2c-CartPole-v1` | not run | not run | not run | not run | not run | not run | not run | not run |\n");
   CHECK_THROWS_WITH_AS(rendered("final-values", {}), doctest::Contains("final-values takes the configurations"),
                        std::invalid_argument);
+}
+
+TEST_CASE("final-values: the final eval_end only when every stored seed has the column") {
+  const std::string root = "build/test_report_eval_end";
+  fs::remove_all(root);
+  ClaimInputs in = inputs();
+  in.results_dir = root;
+  const std::vector<AblationCheck> none;
+  const std::string config = "micarl-CartPole-v1-n10-eta0.1";
+  // Seed K's rows hold eval_end 400 + K (seeds 1-5): mean 403, population std 1.4.
+  const auto write = [&](int seed, bool with_eval_end) {
+    fs::create_directories(root + "/runs/" + config);
+    std::ofstream f(root + "/runs/" + config + "/seed" + std::to_string(seed) + ".csv");
+    f << RunLog::header(RunSchema::micarl, with_eval_end) << "\n";
+    for (int row = 1; row <= 20; ++row)
+      f << row << "," << row * 10000 << ",450,300,0.25,0.5,0.125,10,1.0" << (with_eval_end ? "," + std::to_string(400 + seed) : "") << "\n";
+  };
+  for (int seed = 1; seed <= 5; ++seed) write(seed, true);
+  const auto cell = [&] {
+    const std::string table = render_block("final-values", {config}, {{}, none, in});
+    const std::string line = table.substr(table.rfind("| `"));
+    std::vector<std::string> cells;
+    for (size_t at = 1, next; (next = line.find(" | ", at)) != std::string::npos; at = next + 3) cells.push_back(line.substr(at, next - at));
+    return cells.at(5);
+  };
+  CHECK(cell() == "403 ± 1.4");
+  write(3, false);  // one seed without the column: no mean over the other four
+  CHECK(cell() == "–");
+  fs::remove_all(root);
 }
 
 TEST_CASE("sweep: seed 1's final reward over eta by (n, E), '–' where not stored, and how many of the 30 are") {

@@ -225,19 +225,25 @@ std::string final_values_block(const Args& args, const ReportSources& s) {
   if (args.empty()) throw std::invalid_argument("final-values takes the configurations to show (final-values CONFIG ...)");
   const auto& seeds = s.inputs.seeds;
   std::string md = header({"configuration", "seeds", "final reward: mean ± std", "per seed", "final evaluation reward",
-                           "final loss", "final entropy", "final KL"});
+                           "final eval_end", "final loss", "final entropy", "final KL"});
   for (const auto& config : args) {
     const StoredSeeds runs = stored_seeds(s, config);
     const size_t found = static_cast<size_t>(std::count_if(runs.begin(), runs.end(), [](const auto& run) { return run.has_value(); }));
     std::vector<std::string> cells = {"`" + config + "`"};
     if (found == 0) {
-      cells.resize(8, "not run");
+      cells.resize(9, "not run");
     } else {
       const auto finals = [&runs](const std::string& column) { return mean_std(finals_of(runs, column)); };
       cells.push_back(found == seeds.size() ? std::to_string(seeds.size())
                                             : std::to_string(found) + " of " + std::to_string(seeds.size()));
-      cells.insert(cells.end(), {finals("reward"), per_seed_rewards(runs), finals("eval_reward"), finals("loss"),
-                                 finals("entropy"), finals("kl")});
+      // eval_end (every algorithm's policy on the same episodes): only when every stored seed has it,
+      // so that a mean is never over some seeds only.
+      const bool all_end = std::all_of(runs.begin(), runs.end(), [](const auto& run) {
+        return !run || std::find(run->columns.begin(), run->columns.end(), "eval_end") != run->columns.end();
+      });
+      cells.insert(cells.end(), {finals("reward"), per_seed_rewards(runs), finals("eval_reward"),
+                                 all_end ? finals("eval_end") : std::string(kMissing), finals("loss"), finals("entropy"),
+                                 finals("kl")});
     }
     md += row(cells);
   }
