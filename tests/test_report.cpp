@@ -232,8 +232,8 @@ TEST_CASE("a report keeps every byte outside its blocks and its marker lines; a 
 TEST_CASE("a malformed, unmatched or nested marker or an unknown kind is an error naming FILE:LINE") {
   const std::string end = "<!-- end generated -->\n";
   CHECK(parse_error("a\n\n<!-- begin generated: figures x -->\n" + end) ==
-        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, authors-runs, bench, cost, coverage, final-values, "
-        "summary, sweep, verdicts)");
+        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, authors-runs, bench, changes, cost, coverage, "
+        "final-values, status, summary, sweep, verdicts)");
   CHECK(parse_error("a\n<!-- begin generated: summary -->\nb\n") == "R.md:2: the block 'summary' begun here has no end marker");
   CHECK(parse_error("a\nb\n" + end) == "R.md:3: an end marker without a begin marker");
   CHECK(parse_error("<!-- begin generated: summary -->\n<!-- begin generated: cost -->\n" + end + end) ==
