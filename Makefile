@@ -151,9 +151,17 @@ $(BUILD)/tests-portable: $(PORTABLE_TEST_OBJ) $(LIB_OBJ)
 comma := ,
 space := $(subst ,, )
 PORTABLE_FILTER := $(subst $(space),$(comma),$(strip $(PORTABLE_TESTS:%=*/test_%.cpp)))
+# Whether the default build's flags give AVX-512: 1 or 0, from the compiler's own macros. (grep -c
+# reads all the compiler prints: `grep -q` in a pipeline stopped at the match, the compiler died of
+# SIGPIPE, and under pipefail a build with AVX-512 passed for one without, so that test-portable
+# tested the AVX-512 kernels twice. Without -MMD no null.d is left behind.)
+BUILD_HAS_AVX512 = $(shell $(CXX) $(filter-out -MMD -MP,$(CPPFLAGS)) $(CXXFLAGS) -dM -E -x c++ /dev/null | grep -c '__AVX512F__')
+.PHONY: print-build-avx512
+print-build-avx512:
+	@echo $(BUILD_HAS_AVX512)
 test-portable: deps
 	@set -o pipefail; \
-	if $(CXX) $(CPPFLAGS) $(CXXFLAGS) -dM -E -x c++ /dev/null | grep -q '__AVX512F__'; then \
+	if [ "$(BUILD_HAS_AVX512)" != 0 ]; then \
 	  $(MAKE) --no-print-directory -j$(JOBS) PORTABLE=1 build-portable/tests-portable || exit 2; \
 	  run=build-portable/tests-portable; \
 	else \

@@ -95,3 +95,15 @@ TEST_CASE("no literal configuration list outside the registry; the check fails o
   std::remove((root + ".out").c_str());
   std::remove("build/test_literal_lists.out");
 }
+
+TEST_CASE("test-portable's view of this build's instruction set is the compiler's own") {
+  // make print-build-avx512: 1 when the default build's flags give AVX-512 (the AVX-512 kernels),
+  // so that test-portable builds the portable kernels apart; 0 when that build has them already.
+  REQUIRE(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory print-build-avx512 > build/test_build_avx512.out 2>&1") == 0);
+#ifdef __AVX512F__
+  CHECK(read_text("build/test_build_avx512.out") == "1\n");
+#else
+  CHECK(read_text("build/test_build_avx512.out") == "0\n");
+#endif
+  CHECK_FALSE(fs::exists("null.d"));  // the check leaves no dependency file behind
+}
