@@ -3,7 +3,7 @@
 0034aa6) at one setting, checkpointing after every iteration, and stores the run in this
 package's CSV schema. Their code is not part of this package: it is run from --code DIR
 (make variable AUTHORS_CODE), never copied. Our stand-ins for `gym` (old API over Gymnasium) and
-`ray.tune` are in scripts/authors/standins/.
+`ray.tune` (and `matplotlib.pyplot`, imported and never used in a run) are in scripts/authors/standins/.
 
 How it drives their code: their `run()` is called as is. It calls `tune.report(...)` once per
 iteration, at the end of the iteration; our stand-in hands the metrics and their `run()`'s frame
@@ -244,7 +244,7 @@ def main(argv):
         die(f"{a.out} is being run by another process ({lock_path} is locked)", 1)
 
     ck = load_checkpoint()
-    import cascade_mirror_rl_fqi as fqi  # their module (imports gym, ray.tune: our stand-ins)
+    import cascade_mirror_rl_fqi as fqi  # their module (imports gym, ray.tune, matplotlib: our stand-ins)
     import rl_tools
     from ray import tune
 
