@@ -396,13 +396,14 @@ $(FIGURES:%=figure-%): figure-%: deps
 	@for pdf in figures/$**.pdf; do LC_ALL=C sed -i 's|/CreationDate (D:[0-9]\{14\}Z)|/CreationDate (D:20000101000000Z)|' $$pdf; done
 	@echo "figures/$*$(if $(filter ci,$(BAND)),$(if $(filter final,$*),,-ci),).png and .pdf"
 
-# results/final.csv and final_seeds.csv (the final values of every stored configuration), unless
+# results/final.csv and final_seeds.csv (the final values of every stored configuration at the
+# registry's seeds, SEEDS: the paper's five, as the figures and the five-seed verdicts), unless
 # results/final.sources shows that the stored runs are the ones they were computed from.
 final-values:
 	@runs=$$(find results/runs -name 'seed*.csv' | LC_ALL=C sort); \
 	if [ ! -f results/final.csv ] || scripts/sources changed results/final.sources $$runs; then \
 	  micarl=$$($(MAKE_BINARY)) && $$micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
-	    --results results && scripts/sources record results/final.sources $$runs; \
+	    --results results --seeds $(SEEDS) && scripts/sources record results/final.sources $$runs; \
 	fi
 
 # paper/article.pdf, the replication article: its tables are regenerated from results/ into

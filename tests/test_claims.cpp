@@ -517,6 +517,15 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
   CHECK(table.find("\nsweep/micarl-CartPole-v1-n10-eta5-E64,1,100,100,100,nan,nan,nan,nan,") != std::string::npos);
   const std::string seeds = micarl::testing::read_text(root + "/seeds.csv");
   CHECK(seeds.find("\nmicarl-CartPole-v1-n10-eta0.1,5,405,405,0.001,0.65,0.0001\n") != std::string::npos);
+  // --seeds: only those seeds (the paper's five when more are stored); a configuration with none: no row.
+  REQUIRE(micarl::testing::run_shell("build/micarl summarize --final " + root + "/final4.csv --seeds 2 3 4 --results " + root +
+                                     " 2>" + root + "/err") == 0);
+  const std::string four = micarl::testing::read_text(root + "/final4.csv");
+  CHECK(four.find("\nmicarl-CartPole-v1-n10-eta0.1,3,403,403,403,") != std::string::npos);  // 402, 403, 404
+  CHECK(four.find("sweep/") == std::string::npos);                                      // its one seed is 1
+  CHECK(micarl::testing::run_shell("build/micarl summarize --final " + root + "/final0.csv --seeds 0 --results " + root +
+                                   " 2>" + root + "/err") == 2);
+  CHECK(micarl::testing::read_text(root + "/err").find("--seeds: 0 is not a seed") != std::string::npos);
 
   // --out: the mean curve's interval is the Student-t one (what BAND=ci shades): seeds 401..405
   // at every row, 403 +- t_{4, 0.975} * sqrt(2.5) / sqrt(5).
