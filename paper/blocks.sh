@@ -6,7 +6,7 @@
 # so that the article's prose quotes no number typed by hand.
 #
 #   \verdicts{NAME}{CAPTION}  the rows of a selection of the verdict table (below), the ten-seed column left
-#                    out while no check has seeds 6-10; \notrun{NAME}: how many rows of the
+#                    out while no check has seeds 6-10 (and its verdict alone otherwise); \notrun{NAME}: how many rows of the
 #                    selection are "not run" at seeds 1-5, left out (A keeps them: they say what
 #                    is missing)
 #   \finals{NAME}{CAPTION}    final values of a list of configurations (results/final.csv, final_seeds.csv)
@@ -53,7 +53,8 @@ while IFS= read -r sel; do
       if (n != 6 || f[1] != claim || f[2] !~ regex) next
       if (f[5] ~ /^\\textbf\{not run\}$/) { skipped++; if (!keep) next }
       rows[++count] = f[2] " & " f[3] " & " f[4] " & " f[5]
-      ten[count] = f[6]
+      # The ten-seed cell: its verdict only (the appendix'"'"'s full table gives its measurement).
+      ten[count] = f[6]; if (match(f[6], /^\\textbf\{[^}]*\}/)) ten[count] = substr(f[6], 1, RLENGTH)
       if (f[6] !~ /not run \(seeds 6-10 not stored\)|as at seeds 1-5/) tencol = 1
     }
     END {
@@ -66,7 +67,7 @@ while IFS= read -r sel; do
         spec = spec ">{\\raggedright\\arraybackslash}p{\\dimexpr " width[i] "\\linewidth-2\\tabcolsep\\relax}"
       printf "\\begin{longtable}{%s@{}}\n", spec "" 
       head = sprintf("\\toprule statement & criterion & measured at seeds 1-5 & verdict at seeds 1-5%s \\\\ \\midrule",
-                     tencol ? " & at seeds 1-10" : "")
+                     tencol ? " & verdict at seeds 1-10" : "")
       printf "\\caption{#1}\\\\\n%s\\endfirsthead\n%s\\endhead\n", head, head
       for (i = 1; i <= count; ++i) printf "%s%s \\\\%s\n", rows[i], tencol ? " & " ten[i] : "", i < count ? " \\addlinespace[3pt]" : ""
       printf "\\bottomrule\n\\end{longtable}}\n"
