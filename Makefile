@@ -417,7 +417,7 @@ paper: deps
 	@mkdir -p paper/generated
 	$(BUILD)/micarl claims $(CLAIMS_ARGS) --latex paper/generated/claims.tex > /dev/null
 	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
-	  --latex paper/generated/final.tex --results results
+	  --latex paper/generated/final.tex --results results --seeds $(SEEDS)
 	paper/blocks.sh
 	cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error -quiet article.tex
 	@echo "paper/article.pdf"
