@@ -68,10 +68,6 @@ SeedCurves load(const std::string& results_dir, const std::string& config, const
   return c;
 }
 
-bool has_column(const ResultsTable& table, const std::string& name) {
-  return std::find(table.columns.begin(), table.columns.end(), name) != table.columns.end();
-}
-
 // The stored runs of one set of seeds (1-5, the paper's; 1-10), each configuration read once.
 // `touched` records the configurations a check reads, so that the 10-seed column can say "not
 // run" when none of them has any of seeds 6-10 yet.
@@ -1695,18 +1691,16 @@ std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
   return s;
 }
 
-namespace {
-
-// A table cell's text: a "|" of the text (|DQN|, an absolute value) escaped, so that it does not
-// end the cell.
-std::string cell(const std::string& text) {
+std::string table_cell(const std::string& text) {
   std::string out;
   for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
   return out;
 }
 
+namespace {
+
 std::string ten_seed_cell(const ClaimCheck& c) {
-  return "**" + cell(c.verdict10) + "**" + (c.measured10.empty() ? "" : ": " + cell(c.measured10));
+  return "**" + table_cell(c.verdict10) + "**" + (c.measured10.empty() ? "" : ": " + table_cell(c.measured10));
 }
 
 }  // namespace
@@ -1716,7 +1710,7 @@ std::string claims_table_markdown(const std::vector<ClaimCheck>& checks, const s
                    "|---|---|---|---|---|---|\n";
   for (const auto& c : checks)
     if (claims.empty() || std::find(claims.begin(), claims.end(), c.claim) != claims.end())
-      md += "| " + c.claim + " | " + cell(c.what) + " | " + cell(c.criterion) + " | " + cell(c.measured) + " | **" + cell(c.verdict) + "** | " +
+      md += "| " + c.claim + " | " + table_cell(c.what) + " | " + table_cell(c.criterion) + " | " + table_cell(c.measured) + " | **" + table_cell(c.verdict) + "** | " +
             ten_seed_cell(c) + " |\n";
   return md;
 }
@@ -1801,8 +1795,8 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
       if (a.fan_in == fan_in) {
         // A pair not run: its cells say which runs are missing (results/claims.md has the paths).
         const auto cell = [&](const std::string& text) { return a.verdict == kNotRun ? std::string("–") : latex_text(text); };
-        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << cell(a.metrics[0]) << " & "
-            << cell(a.metrics[1]) << " & " << cell(a.metrics[2]) << " & " << cell(a.wall_time)
+        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << table_cell(a.metrics[0]) << " & "
+            << table_cell(a.metrics[1]) << " & " << table_cell(a.metrics[2]) << " & " << table_cell(a.wall_time)
             << " & \\textbf{" << latex_text(a.verdict) << "} \\\\\n";
       }
     tex << "\\bottomrule\n\\end{longtable}}\n";

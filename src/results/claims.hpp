@@ -126,6 +126,9 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
 // provisional (...)" (without a final period).
 std::string verdict_summary(const std::vector<ClaimCheck>& checks);
+// A Markdown table cell's text: a "|" of the text (|DQN|, an absolute value) escaped, so that it
+// does not end the cell.
+std::string table_cell(const std::string& text);
 // `coverage` (optional): the coverage study of the intervals (seed_statistics), shown at the end.
 std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::vector<AblationCheck>& ablations = {},
                             const std::string& coverage = "");

@@ -148,13 +148,6 @@ std::string verdict_kind(const std::string& verdict) {
 // A statement without the protocol in its parentheses ("CartPole: MicaRL oscillates less than DQN").
 std::string statement_base(const std::string& what) { return what.substr(0, what.find(" (")); }
 
-// A table cell: a "|" of the text escaped, so that it does not end the cell.
-std::string escaped_cell(const std::string& text) {
-  std::string out;
-  for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
-  return out;
-}
-
 // changes protocol: each like-for-like check (on eval_end) beside the checks of the same statement
 // on the paper's curves and on each algorithm's own evaluation reward, at seeds 1-5: which verdicts
 // one evaluation protocol for every algorithm changes. changes seeds: the checks whose verdict at
@@ -183,7 +176,7 @@ std::string changes_block(const Args& args, const ReportSources& s) {
         changed += other;
         differs = other ? "**yes**" : "no";
       }
-      md += row({c.claim, escaped_cell(base), paper, own, end, differs});
+      md += row({c.claim, table_cell(base), paper, own, end, differs});
     }
     md += "\n" + std::to_string(made) + " of the " + std::to_string(like) + " like-for-like checks are made" +
           (made ? "; " + std::to_string(changed) + " of them " + (changed == 1 ? "gives" : "give") +
@@ -201,7 +194,7 @@ std::string changes_block(const Args& args, const ReportSources& s) {
     ++made;
     if (ten == verdict_kind(c.verdict)) continue;
     ++changed;
-    md += row({c.claim, escaped_cell(c.what), "**" + escaped_cell(c.verdict) + "**", "**" + escaped_cell(c.verdict10) + "**"});
+    md += row({c.claim, table_cell(c.what), "**" + table_cell(c.verdict) + "**", "**" + table_cell(c.verdict10) + "**"});
   }
   if (!changed) md = "";
   md += (md.empty() ? "" : "\n") + std::string(made ? std::to_string(made) + (made == 1 ? " check is" : " checks are") +
@@ -239,7 +232,7 @@ std::string final_values_block(const Args& args, const ReportSources& s) {
       // eval_end (every algorithm's policy on the same episodes): only when every stored seed has it,
       // so that a mean is never over some seeds only.
       const bool all_end = std::all_of(runs.begin(), runs.end(), [](const auto& run) {
-        return !run || std::find(run->columns.begin(), run->columns.end(), "eval_end") != run->columns.end();
+        return !run || has_column(*run, "eval_end");
       });
       cells.insert(cells.end(), {finals("reward"), per_seed_rewards(runs), finals("eval_reward"),
                                  all_end ? finals("eval_end") : std::string(kMissing), finals("loss"), finals("entropy"),

@@ -248,6 +248,10 @@ double window_mean(const ResultsTable& run, const std::string& column, long firs
 
 double final_value(const ResultsTable& run, const std::string& column) { return window_mean(run, column, -kFinalRows, 0); }
 
+bool has_column(const ResultsTable& run, const std::string& name) {
+  return std::find(run.columns.begin(), run.columns.end(), name) != run.columns.end();
+}
+
 long first_row_above(const std::vector<double>& values, double line) {
   const auto first = std::find_if(values.begin(), values.end(), [line](double x) { return x > line; });
   return first == values.end() ? 0 : static_cast<long>(first - values.begin()) + 1;

@@ -57,6 +57,8 @@ double window_mean(const ResultsTable& run, const std::string& column, long firs
 // A run's final value of COLUMN: the mean of its last 10 rows (the last 100 000 steps).
 constexpr long kFinalRows = 10;
 double final_value(const ResultsTable& run, const std::string& column);
+// Whether RUN has the column NAME (a run stored before a column existed lacks it: eval_end).
+bool has_column(const ResultsTable& run, const std::string& name);
 
 // MountainCar: a run learns when its reward is above this line (-200 is every step's -1 for the
 // 200 steps of an episode that never reaches the flag).
