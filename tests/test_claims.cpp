@@ -574,7 +574,17 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
                    latex_text("**" + c.verdict10 + "**" + (c.measured10.empty() ? "" : ": " + c.measured10)) + " \\\\") !=
           std::string::npos);
   }
-  CHECK(tex.find(latex_text(ablations[0].choice)) != std::string::npos);
+  // A pair not run (no envs1 runs here): its four cells are dashes, not its markdown's paths.
+  REQUIRE(ablations[0].verdict == "not run");
+  CHECK(tex.find(latex_text(ablations[0].choice) + " & " + latex_text(ablations[0].baseline) +
+                 " & – & – & – & – & \\textbf{not run} \\\\") != std::string::npos);
+  // A pair run: each cell LaTeX-escaped (its "%" and "_" would otherwise break the article).
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1-envs1", [](int, int seed) { return 490.0 + seed; });
+  const auto run = evaluate_ablations(in);
+  REQUIRE(run[0].verdict != "not run");
+  const std::string tex_run = claims_latex(checks, run);
+  CHECK(tex_run.find(latex_text(run[0].baseline) + " & " + latex_text(run[0].metrics[0]) + " & " + latex_text(run[0].metrics[1]) +
+                     " & " + latex_text(run[0].metrics[2]) + " & " + latex_text(run[0].wall_time) + " & ") != std::string::npos);
   fs::remove_all(root);
 }
 

@@ -1795,8 +1795,8 @@ std::string claims_latex(const std::vector<ClaimCheck>& checks, const std::vecto
       if (a.fan_in == fan_in) {
         // A pair not run: its cells say which runs are missing (results/claims.md has the paths).
         const auto cell = [&](const std::string& text) { return a.verdict == kNotRun ? std::string("–") : latex_text(text); };
-        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << table_cell(a.metrics[0]) << " & "
-            << table_cell(a.metrics[1]) << " & " << table_cell(a.metrics[2]) << " & " << table_cell(a.wall_time)
+        tex << latex_text(a.choice) << " & " << latex_text(a.baseline) << " & " << cell(a.metrics[0]) << " & "
+            << cell(a.metrics[1]) << " & " << cell(a.metrics[2]) << " & " << cell(a.wall_time)
             << " & \\textbf{" << latex_text(a.verdict) << "} \\\\\n";
       }
     tex << "\\bottomrule\n\\end{longtable}}\n";
