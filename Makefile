@@ -140,10 +140,14 @@ test: deps
 
 # The portable kernels (as on a machine without AVX-512), tested in-process: the kernels, MicaRL's
 # mathematics and the optimizers (the command-line tests exercise build/micarl, not this build), so
-# build-portable/ builds only these tests (PORTABLE_TESTS) with the trainer's sources.
+# build-portable/ builds only these tests (PORTABLE_TESTS) with the floors below MicaRL they link
+# (src/README.md's floors 0-2 and micarl/): not the baselines, results/ or cli/, which have no
+# kernel and whose compilation would add about a minute and a half of one core to CI.
 PORTABLE_TESTS := kernels kernels_bf16 micarl fan_in optimizers
+PORTABLE_LIB_DIRS := src/common src/optim envs src/io src/micarl
 PORTABLE_TEST_OBJ := $(patsubst %,$(BUILD)/obj/tests/test_%.o,main $(PORTABLE_TESTS))
-$(BUILD)/tests-portable: $(PORTABLE_TEST_OBJ) $(LIB_OBJ)
+PORTABLE_LIB_OBJ := $(filter $(PORTABLE_LIB_DIRS:%=$(BUILD)/obj/%/%),$(LIB_OBJ))
+$(BUILD)/tests-portable: $(PORTABLE_TEST_OBJ) $(PORTABLE_LIB_OBJ)
 	$(CXX) $(CXXFLAGS) -o $@ $^ $(LDLIBS)
 # Where the default build's flags give no AVX-512 (the compiler's own __AVX512F__), that build has
 # the portable kernels already: test-portable then runs those suites of $(BUILD)/tests (doctest's
