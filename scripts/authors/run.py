@@ -173,14 +173,27 @@ def main(argv):
     a = parse_args(argv)
     code, gym_dir = os.path.abspath(a.code), os.path.abspath(a.gymnasium)
     missing = [f for f in THEIR_FILES if not os.path.isfile(os.path.join(code, f))]
+    out = os.path.abspath(a.out)
+    base = out[:-4] if out.endswith(".csv") else out
+    if a.status and (missing or not os.path.isfile(os.path.join(gym_dir, "gymnasium", "__init__.py"))):
+        # How far a run is needs neither their code nor Gymnasium: its CSV, or its progress file
+        # (without their code, the checkpoint's settings cannot be compared with this command's).
+        progress = base + ".progress"
+        if os.path.exists(out) or not os.path.exists(base + ".checkpoint"):
+            print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
+        elif os.path.exists(progress):
+            kv = dict(l.split(" = ", 1) for l in open(progress).read().splitlines() if " = " in l)
+            print(f"{a.out}: checkpoint at iteration {kv.get('iterations_reached', '?')} of {a.iterations} "
+                  "(from its progress file; without AUTHORS_CODE and GYMNASIUM its settings are not compared)")
+        else:
+            print(f"{a.out}: checkpoint, no progress file (pass AUTHORS_CODE and GYMNASIUM to read it)")
+        return 0
     if missing:
         die(f"AUTHORS_CODE={a.code}: not the authors' MirrorRL checkout (missing {', '.join(missing)}); "
             "`make authors-code` fetches it, or pass AUTHORS_CODE=DIR")
     if not os.path.isfile(os.path.join(gym_dir, "gymnasium", "__init__.py")):
         die(f"GYMNASIUM={a.gymnasium}: no gymnasium/__init__.py there; `make authors-code` fetches it, "
             "or pass GYMNASIUM=DIR (the folder that holds gymnasium/)")
-    out = os.path.abspath(a.out)
-    base = out[:-4] if out.endswith(".csv") else out
     if a.status and (os.path.exists(out) or not os.path.exists(base + ".checkpoint")):
         print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
         return 0

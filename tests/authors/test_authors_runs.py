@@ -202,6 +202,14 @@ def run_tests(code, gym, tmp):
           kv.get("env_id") == "CartPole-v1" and kv.get("iterations_reached") == "1" and kv.get("iterations") == "3"
           and kv.get("reward", "").split() == [ref_rows[1].split(",")[2]]
           and kv.get("steps", "").split() == [ref_rows[1].split(",")[1]], f"{kv} vs {ref_rows[:2]}")
+    # make authors-status without their code or Gymnasium (a clone that has only results/): how far
+    # each run is, from its CSV or its progress file, exit 0.
+    nowhere = j("no-such-folder")
+    for path, want in ((ref, "stored"), (out, "checkpoint at iteration 1 of 3"), (j("none", "seed1.csv"), "not started")):
+        cmd, e = harness(nowhere, nowhere, path, "--status")
+        p = subprocess.run(cmd, capture_output=True, text=True, env=e, cwd=ROOT)
+        check(f"--status without AUTHORS_CODE or GYMNASIUM says \"{want}\"", p.returncode == 0 and want in p.stdout,
+              f"exit {p.returncode}: {p.stdout}{p.stderr}")
     saved = j("checkpoint-of-iteration-1")
     if os.path.exists(j("stop", "seed1.checkpoint")):
         shutil.copyfile(j("stop", "seed1.checkpoint"), saved)
