@@ -818,3 +818,22 @@ TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 
   fs::remove_all(root);
   fs::remove_all(paper);
 }
+
+TEST_CASE("verdict_kind: a verdict's kind, as the summary counts it and the report's change tables compare it") {
+  CHECK(verdict_kind("holds") == "holds");
+  CHECK(verdict_kind("holds (provisional: 2 of 3 seeds)") == "holds");
+  CHECK(verdict_kind("does not hold") == "does not hold");
+  CHECK(verdict_kind("inconclusive (decided at about 12 seeds)") == "inconclusive");
+  CHECK(verdict_kind("not run (missing: results/runs/x/seed1.csv)") == "not run");
+  CHECK(verdict_kind("") == "not run");
+  // The summary counts by the same kinds: one of each, and one provisional.
+  ClaimCheck c;
+  std::vector<ClaimCheck> checks;
+  for (const char* v : {"holds", "does not hold (provisional: 2 of 3 seeds)", "inconclusive", "not run"}) {
+    c.verdict = v;
+    c.verdict10 = "not run";
+    checks.push_back(c);
+  }
+  CHECK(verdict_summary(checks).find("1 check holds, 1 does not hold, 1 is inconclusive, 1 not run; 1 of these verdicts is provisional") !=
+        std::string::npos);
+}

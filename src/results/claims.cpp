@@ -1651,14 +1651,8 @@ std::string verdict_counts(const std::vector<std::string>& verdicts, bool with_n
   int holds = 0, fails = 0, inconclusive = 0, not_run = 0, provisional = 0;
   for (const auto& v : verdicts) {
     if (v.find("provisional") != std::string::npos) ++provisional;
-    if (v.rfind(kHolds, 0) == 0)
-      ++holds;
-    else if (v.rfind(kFails, 0) == 0)
-      ++fails;
-    else if (v.rfind(kInconclusive, 0) == 0)
-      ++inconclusive;
-    else
-      ++not_run;
+    const std::string kind = verdict_kind(v);
+    ++(kind == kHolds ? holds : kind == kFails ? fails : kind == kInconclusive ? inconclusive : not_run);
   }
   const auto counted = [](int k, const std::string& one, const std::string& many) {
     return std::to_string(k) + " " + (k == 1 ? one : many);
@@ -1689,6 +1683,12 @@ std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
                   std::to_string(ten.size()) + " checks over seeds): " + verdict_counts(ten, false);
   if (!longer.empty()) s += ". Beyond the paper, the longer runs (L): " + verdict_counts(longer, false);
   return s;
+}
+
+std::string verdict_kind(const std::string& verdict) {
+  for (const char* kind : {kHolds, kFails, kInconclusive})
+    if (verdict.rfind(kind, 0) == 0) return kind;
+  return kNotRun;
 }
 
 std::string table_cell(const std::string& text) {

@@ -126,6 +126,9 @@ std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
 // provisional (...)" (without a final period).
 std::string verdict_summary(const std::vector<ClaimCheck>& checks);
+// The kind of a verdict, its explanation dropped: "holds", "does not hold", "inconclusive" or
+// "not run" (what verdict_summary counts).
+std::string verdict_kind(const std::string& verdict);
 // A Markdown table cell's text: a "|" of the text (|DQN|, an absolute value) escaped, so that it
 // does not end the cell.
 std::string table_cell(const std::string& text);

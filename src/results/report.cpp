@@ -138,13 +138,6 @@ std::string verdicts_block(const Args& args, const ReportSources& s) {
   return claims_table_markdown(s.checks, args);
 }
 
-// The kind of a verdict, its explanation dropped: holds, does not hold, inconclusive or not run.
-std::string verdict_kind(const std::string& verdict) {
-  for (const char* kind : {"holds", "does not hold", "inconclusive"})
-    if (verdict.rfind(kind, 0) == 0) return kind;
-  return "not run";
-}
-
 // A statement without the protocol in its parentheses ("CartPole: MicaRL oscillates less than DQN").
 std::string statement_base(const std::string& what) { return what.substr(0, what.find(" (")); }
 
