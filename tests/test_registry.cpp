@@ -2,6 +2,7 @@
 // configuration list is written (tests/no_literal_lists.sh, which must fail on a list typed elsewhere).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -58,6 +59,24 @@ TEST_CASE("the package's registry gives the claims every list, as make reads it"
   CHECK(make.find("SWEEP_E = " + joined(in.sweep_epochs) + "\n") != std::string::npos);
   for (const auto& env : in.envs) CHECK(make.find("BEST_" + env + " = " + in.best.at(env) + "\n") != std::string::npos);
   CHECK(make.find("compared = " + joined(in.ablations) + "\n") != std::string::npos);
+  // make runs' configurations (the report's status line counts their seeds 6-10): the same set.
+  const auto words_of = [&make](const std::string& var) {
+    const size_t at = make.find("\n" + var + " = ");  // a line of its own (MAIN_CONFIGS ends in N_CONFIGS)
+    REQUIRE(at != std::string::npos);
+    const size_t from = at + var.size() + 4;
+    std::istringstream line(make.substr(from, make.find('\n', from) - from));
+    std::vector<std::string> w;
+    for (std::string x; line >> x;) w.push_back(x);
+    return w;
+  };
+  std::vector<std::string> from_make = words_of("MAIN_CONFIGS"), n_configs = words_of("N_CONFIGS");
+  from_make.insert(from_make.end(), n_configs.begin(), n_configs.end());
+  std::sort(from_make.begin(), from_make.end());
+  from_make.erase(std::unique(from_make.begin(), from_make.end()), from_make.end());
+  std::vector<std::string> ours = micarl::paper_run_configurations(in);
+  std::sort(ours.begin(), ours.end());
+  CHECK(ours.size() == 20);
+  CHECK(ours == from_make);
   std::remove("build/test_registry.make");
 }
 

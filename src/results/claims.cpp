@@ -1685,6 +1685,19 @@ std::string verdict_summary(const std::vector<ClaimCheck>& checks) {
   return s;
 }
 
+std::vector<std::string> paper_run_configurations(const ClaimInputs& in) {
+  std::vector<std::string> configs;
+  const auto add = [&configs](const std::string& c) {
+    if (std::find(configs.begin(), configs.end(), c) == configs.end()) configs.push_back(c);
+  };
+  for (const auto& env : in.envs) {
+    add("micarl-" + env + "-" + in.best.at(env));
+    for (const auto& b : in.baselines) add(b + "-" + env);
+    for (int n : in.figure_n) add("micarl-" + env + "-n" + std::to_string(n) + "-eta" + in.best_eta.at(env));
+  }
+  return configs;
+}
+
 std::string verdict_kind(const std::string& verdict) {
   for (const char* kind : {kHolds, kFails, kInconclusive})
     if (verdict.rfind(kind, 0) == 0) return kind;

@@ -122,6 +122,9 @@ struct EpochGrid {
 EpochGrid epoch_grid(const ClaimInputs& inputs);
 
 std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& inputs);
+// `make runs`' configurations, each once: the Makefile's MAIN_CONFIGS and N_CONFIGS, read from the
+// same registry (tests/test_registry.cpp compares the two).
+std::vector<std::string> paper_run_configurations(const ClaimInputs& inputs);
 std::vector<AblationCheck> evaluate_ablations(const ClaimInputs& inputs);
 // "N checks hold, N do not hold, N are inconclusive, N not run; N of these verdicts are
 // provisional (...)" (without a final period).

@@ -388,16 +388,7 @@ std::string status_block(const Args& args, const ReportSources& s) {
       without += !has;
     }
   }
-  // `make runs`' configurations (the Makefile's MAIN_CONFIGS and N_CONFIGS, from the same registry).
-  std::vector<std::string> configs;
-  const auto add = [&configs](const std::string& c) {
-    if (std::find(configs.begin(), configs.end(), c) == configs.end()) configs.push_back(c);
-  };
-  for (const auto& env : s.inputs.envs) {
-    add("micarl-" + env + "-" + s.inputs.best.at(env));
-    for (const auto& b : s.inputs.baselines) add(b + "-" + env);
-    for (int n : s.inputs.figure_n) add("micarl-" + env + "-n" + std::to_string(n) + "-eta" + s.inputs.best_eta.at(env));
-  }
+  const std::vector<std::string> configs = paper_run_configurations(s.inputs);
   int later = 0, later_stored = 0;
   for (const auto& c : configs)
     for (int seed : s.inputs.later_seeds) {
