@@ -178,16 +178,19 @@ awk '/^\\newcommand\{\\costtable\}/ { inside = 1; next }
      inside && after && NF { note = note $0 " " }
      END { sub(/ +$/, "", note); printf "\\newcommand{\\costnote}{%s}\n", note }' "$claims"
 
-# --- The coverage study: REPRODUCE.md's generated block, as LaTeX ------------------------------
+# --- The coverage study: REPRODUCE.md's generated block, as LaTeX (a longtable per table of it,
+# at five seeds and at ten, each followed by its legend) ------------------------------------------
 awk 'function tex(s) { gsub(/%/, "\\%", s); gsub(/\|/, "\\textbar{}", s); return s }
+     function close_table() { if (rows != "") out = out sprintf("\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.4\\linewidth-2\\tabcolsep\\relax}*{3}{>{\\raggedright\\arraybackslash}p{\\dimexpr 0.2\\linewidth-2\\tabcolsep\\relax}}@{}}\n\\toprule %s\\bottomrule\n\\end{longtable}\n", rows); rows = ""; count = 0 }
+     function close_note() { if (note != "") { sub(/ +$/, "", note); out = out note "\n\n" }; note = "" }
      /^<!-- begin generated: coverage -->/ { inside = 1; next }
      /^<!-- end generated -->/ { inside = 0 }
      !inside || !NF || /^\|---/ { next }
-     /^\| / { line = $0; sub(/^\| /, "", line); sub(/ \|$/, "", line); n = split(line, f, / \| /)
+     /^\| / { if (count == 0) close_note(); line = $0; sub(/^\| /, "", line); sub(/ \|$/, "", line); n = split(line, f, / \| /)
               row = ""; for (i = 1; i <= n; ++i) row = row (i > 1 ? " & " : "") tex(f[i])
               rows = rows row (++count == 1 ? " \\\\ \\midrule\n" : " \\\\\n"); next }
-     { note = note tex($0) " " }
-     END { printf "\\newcommand{\\coveragetable}{%%\n\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.4\\linewidth-2\\tabcolsep\\relax}*{3}{>{\\raggedright\\arraybackslash}p{\\dimexpr 0.2\\linewidth-2\\tabcolsep\\relax}}@{}}\n\\toprule %s\\bottomrule\n\\end{longtable}\n%s}\n", rows, note }' REPRODUCE.md
+     { close_table(); note = note tex($0) " " }
+     END { close_table(); close_note(); printf "\\newcommand{\\coveragetable}{%%\n%s}\n", out }' REPRODUCE.md
 # \runstatus: REPRODUCE.md's status line (make claims writes it): the runs still without the
 # eval_end column and the seeds 6-10 stored, as one sentence.
 status=$(awk '/^<!-- begin generated: status -->/ { inside = 1; next } /^<!-- end generated -->/ { inside = 0 } inside && NF' REPRODUCE.md |

@@ -837,3 +837,43 @@ TEST_CASE("verdict_kind: a verdict's kind, as the summary counts it and the repo
   CHECK(verdict_summary(checks).find("1 check holds, 1 does not hold, 1 is inconclusive, 1 not run; 1 of these verdicts is provisional") !=
         std::string::npos);
 }
+
+// \coveragetable: REPRODUCE.md's coverage block (a table at five seeds and one at ten, each with its
+// legend) as one longtable per table, its header ruled off and its legend after it.
+TEST_CASE("paper/blocks.sh: the coverage study's tables, one longtable each, each legend after its own table") {
+  const std::string root = "build/test_blocks_coverage_results", paper = "build/test_blocks_coverage";
+  fs::remove_all(root);
+  fs::remove_all(paper);
+  for (const char* d : {"/paper/generated", "/configs", "/results/runs/sweep"}) fs::create_directories(paper + d);
+  fs::copy_file("paper/blocks.sh", paper + "/paper/blocks.sh");
+  fs::copy_file("configs/experiments.mk", paper + "/configs/experiments.mk");
+  std::ofstream(paper + "/configs/x.ini") << "n = 5\n";
+  std::ofstream(paper + "/paper/settings.md") << "| setting | value |\n|---|---|\n| n | 5 |\n";
+  std::ofstream(paper + "/results/final.csv") << "config,runs\n";
+  std::ofstream(paper + "/results/final_seeds.csv") << "config,seed\n";
+  std::ofstream(paper + "/REPRODUCE.md") << "text\n<!-- begin generated: coverage -->\n"
+                                            "| 95% interval, 5 seeds | a | b | c |\n|---|---|---|---|\n| t | 95.5% | 81% | – |\n\n"
+                                            "Legend five.\n\n"
+                                            "| 95% interval, 10 seeds | a | b | c |\n|---|---|---|---|\n| t | 94.7% | 84% | – |\n\n"
+                                            "Legend ten.\n<!-- end generated -->\nmore text\n";
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; });
+  std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(inputs(root)));
+  REQUIRE(testing::run_shell(paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
+  const std::string tex = testing::read_text(paper + "/paper/generated/blocks.tex");
+  const size_t at = tex.find("\\newcommand{\\coveragetable}{%");
+  REQUIRE(at != std::string::npos);
+  const std::string table = tex.substr(at, tex.find("\n}\n", at) - at);
+  CAPTURE(table);
+  const size_t first = table.find("\\toprule 95\\% interval, 5 seeds & a & b & c \\\\ \\midrule\nt & 95.5\\% & 81\\% & – \\\\\n\\bottomrule");
+  const size_t legend5 = table.find("Legend five.");
+  const size_t second = table.find("\\toprule 95\\% interval, 10 seeds & a & b & c \\\\ \\midrule\nt & 94.7\\% & 84\\% & – \\\\\n\\bottomrule");
+  const size_t legend10 = table.find("Legend ten.");
+  CHECK(first != std::string::npos);
+  CHECK(second != std::string::npos);
+  CHECK(first < legend5);
+  CHECK(legend5 < second);
+  CHECK(second < legend10);
+  CHECK(legend10 != std::string::npos);
+  fs::remove_all(root);
+  fs::remove_all(paper);
+}

@@ -193,7 +193,7 @@ const char* method_words(Method m) {
     case Method::welch: return "95% Welch interval";
     case Method::exact: return "95% exact (Clopper-Pearson) interval";
     case Method::newcombe: return "95% Newcombe hybrid score interval (the coverage table)";
-    case Method::bootstrap: return "95% expanded percentile bootstrap interval (under-covers at 5 seeds: the coverage table)";
+    case Method::bootstrap: return "95% expanded percentile bootstrap interval (under-covers at few seeds: the coverage tables)";
     case Method::verdict_given: return "";
   }
   return "";
@@ -1745,8 +1745,8 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::ve
         "not) the exact Clopper-Pearson interval, and any other statistic (a ratio, a spread, a minimum, a first "
         "passage, a median) the expanded percentile bootstrap ("
      << kBootstrapResamples
-     << " resamples of the seeds with replacement, within each configuration), which under-covers at five seeds "
-        "(the coverage table at the end). A check **holds** when the whole interval satisfies its criterion, **does not "
+     << " resamples of the seeds with replacement, within each configuration), which under-covers at five seeds, "
+        "less at ten (the coverage tables at the end). A check **holds** when the whole interval satisfies its criterion, **does not "
         "hold** when none of it does, and is **inconclusive** otherwise, with the number of seeds at which the same "
         "interval, with the estimate and spread seen, would decide it. At five seeds a share of seeds cannot hold "
         "against a majority: even 5 of 5 has the exact interval "
@@ -1769,7 +1769,7 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::ve
        << ablations_markdown(ablations);
   }
   if (!coverage.empty())
-    md << "\n## How often the intervals cover at five seeds\n\n" << coverage;
+    md << "\n## How often the intervals cover at five and at ten seeds\n\n" << coverage;
   return md.str();
 }
 
@@ -1938,7 +1938,10 @@ int claims_command(int argc, char** argv) {
   const Report report = parse_report(report_file, report_text);
   const auto checks = evaluate_claims(in);
   const auto ablations = evaluate_ablations(in);
-  const std::string coverage = coverage_markdown(coverage_study());
+  // The coverage study at the verdicts' two numbers of seeds: the paper's, and with seeds 6-10.
+  const int all_seeds = static_cast<int>(in.seeds.size() + in.later_seeds.size());
+  const std::string coverage = coverage_markdown(coverage_study(kCoverageTrials, static_cast<int>(in.seeds.size()))) + "\n" +
+                               coverage_markdown(coverage_study(kCoverageTrials, all_seeds));
   const ReportSources sources{checks, ablations, in, coverage};
   const std::string md = claims_markdown(checks, ablations, coverage);
   std::vector<std::string> stale;  // the blocks of the report that differ from the new ones
