@@ -62,18 +62,23 @@ done
 found=0
 declare -A seen=()
 hits=()  # one line per FILE:LINE, naming the first list found there
-for f in "${files[@]}"; do
-  # Code lines only: a line whose first word starts a comment (# or //) is prose (blanked, so
-  # that the line numbers stay the file's).
-  code=$(awk '{ t = $0; sub(/^[[:space:]]+/, "", t) } { print (t ~ /^(#|\/\/)/ ? "" : $0) }' "$f")
-  for k in "${!patterns[@]}"; do
-    while IFS= read -r number; do
-      [[ -z ${seen[$f:$number]:-} ]] || continue
-      seen[$f:$number]=1
-      hits+=("${f#"$root"/}:$number: ${names[k]}")
-      found=$((found + 1))
-    done < <(grep -nE -- "${patterns[k]}" <<< "$code" | cut -d: -f1)
-  done
+# Code lines only: a line whose first word starts a comment (# or //) is prose (blanked, so that
+# the line numbers stay the file's). Each file's code goes to a scratch copy under its own index,
+# so that one grep per pattern reads them all (one per pattern and file took 25 s of forks).
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+for i in "${!files[@]}"; do
+  awk '{ t = $0; sub(/^[[:space:]]+/, "", t) } { print (t ~ /^(#|\/\/)/ ? "" : $0) }' "${files[i]}" > "$scratch/$i"
+done
+# Patterns in order, so that a line is named by the first list found there.
+for k in "${!patterns[@]}"; do
+  while IFS=: read -r i number; do
+    f=${files[i]}
+    [[ -z ${seen[$f:$number]:-} ]] || continue
+    seen[$f:$number]=1
+    hits+=("${f#"$root"/}:$number: ${names[k]}")
+    found=$((found + 1))
+  done < <(cd "$scratch" && grep -nHE -- "${patterns[k]}" "${!files[@]}" | cut -d: -f1,2)
 done
 if ((found > 0)); then
   printf '%s\n' "${hits[@]}" | LC_ALL=C sort -t: -k1,1 -k2,2n
