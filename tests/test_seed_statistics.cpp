@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -305,4 +306,24 @@ TEST_CASE("coverage at ten seeds (the verdicts with seeds 6-10): t and Welch cov
     if (r.population.rfind("normal", 0) == 0 && r.method == "expanded percentile bootstrap, mean") at_five = r.coverage;
   CHECK(coverage("normal", "expanded percentile bootstrap, mean") > at_five);
   CHECK(coverage("normal", "expanded percentile bootstrap, mean") >= 0.93);
+}
+
+TEST_CASE("quantile_selected: the quantile by selection equals the sorted values' quantile, bit for bit") {
+  micarl::Rng rng(7);
+  for (int size : {1, 2, 3, 10, 2000, 10000}) {
+    std::vector<double> values;
+    for (int k = 0; k < size; ++k) values.push_back(k % 7 == 0 ? 1.5 : rng.uniform(-3, 3));  // ties too
+    if (size > 3) values[1] = INFINITY, values[2] = -INFINITY;
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    for (double q : {0.0, 0.000954, 0.025, 0.25, 0.5, 0.8, 0.975, 0.999046, 1.0}) {
+      CAPTURE(size);
+      CAPTURE(q);
+      std::vector<double> copy = values;
+      const double selected = quantile_selected(copy, q), reference = quantile_of_sorted(sorted, q);
+      CHECK(std::memcmp(&selected, &reference, sizeof(double)) == 0);
+    }
+  }
+  std::vector<double> none;
+  CHECK(std::isnan(quantile_selected(none, 0.5)));
 }

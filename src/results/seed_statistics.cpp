@@ -1,6 +1,8 @@
 #include "results/seed_statistics.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -24,6 +26,20 @@ double quantile_of_sorted(const std::vector<double>& sorted, double q) {
   const double fraction = position - static_cast<double>(below);
   if (fraction == 0 || sorted[below] == sorted[above]) return sorted[below];  // exact, also when infinite
   return sorted[below] + fraction * (sorted[above] - sorted[below]);
+}
+
+double quantile_selected(std::vector<double>& values, double q) {
+  if (values.empty()) return NAN;
+  const double position = q * static_cast<double>(values.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(position));
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(below);
+  std::nth_element(values.begin(), at, values.end());
+  const double low = *at;
+  // The next order statistic: the smallest of those after it (all at least as large).
+  const double high = below + 1 < values.size() ? *std::min_element(at + 1, values.end()) : low;
+  const double fraction = position - static_cast<double>(below);
+  if (fraction == 0 || low == high) return low;
+  return low + fraction * (high - low);
 }
 
 double median_of(std::vector<double> x) {
@@ -72,26 +88,28 @@ std::vector<double> bootstrap_values(const std::vector<int>& sizes, const std::f
   // is not allowed.
   for (double v : values)
     if (std::isnan(v)) throw std::invalid_argument("bootstrap_interval: the statistic is NaN on a resample");
-  std::sort(values.begin(), values.end());
-  return values;
+  return values;  // unsorted: quantile_selected picks the order statistics
 }
 
 }  // namespace
 
 Interval bootstrap_interval(const std::vector<int>& sizes, const std::function<double(const SeedDraw&)>& statistic,
                             int resamples, double level) {
-  const std::vector<double> values = bootstrap_values(sizes, statistic, resamples);
+  std::vector<double> values = bootstrap_values(sizes, statistic, resamples);
   const double tail = (1 - level) / 2;
-  return {quantile_of_sorted(values, tail), quantile_of_sorted(values, 1 - tail)};
+  return {quantile_selected(values, tail), quantile_selected(values, 1 - tail)};
 }
 
 Interval expanded_bootstrap_interval(const std::vector<int>& sizes, const std::function<double(const SeedDraw&)>& statistic,
                                      int resamples, double level) {
-  const std::vector<double> values = bootstrap_values(sizes, statistic, resamples);
+  std::vector<double> values = bootstrap_values(sizes, statistic, resamples);
   const int fewest = sizes.empty() ? 0 : *std::min_element(sizes.begin(), sizes.end());
-  if (fewest < 2) return {values.front(), values.back()};  // one seed: nothing to expand (the statistic's only value)
+  if (fewest < 2) {  // one seed: nothing to expand (the statistic's only value)
+    const auto [low, high] = std::minmax_element(values.begin(), values.end());
+    return {*low, *high};
+  }
   const double tail = expanded_tail(fewest, level);
-  return {quantile_of_sorted(values, tail), quantile_of_sorted(values, 1 - tail)};
+  return {quantile_selected(values, tail), quantile_selected(values, 1 - tail)};
 }
 
 Interval bootstrap_mean_interval(const std::vector<double>& values, int resamples) {
@@ -185,13 +203,20 @@ double incomplete_beta(double a, double b, double x) {
 double beta_quantile(double p, double a, double b) {
   if (p <= 0) return 0;
   if (p >= 1) return 1;
+  // A pure function asked again and again for the same few arguments (the t quantile of each
+  // number of seeds, Clopper-Pearson's bounds of each count): each answer is kept (a bounded
+  // table: Welch's fractional degrees of freedom rarely repeat).
+  static std::map<std::array<double, 3>, double> known;
+  const std::array<double, 3> key{p, a, b};
+  if (const auto it = known.find(key); it != known.end()) return it->second;
   double low = 0, high = 1;  // I_x is increasing in x: bisection to the last bit
   for (int k = 0; k < 200 && high - low > 0; ++k) {
     const double mid = 0.5 * (low + high);
     if (mid == low || mid == high) break;
     (incomplete_beta(a, b, mid) < p ? low : high) = mid;
   }
-  return 0.5 * (low + high);
+  if (known.size() >= 100000) known.clear();
+  return known[key] = 0.5 * (low + high);
 }
 
 double student_t_cdf(double t, double df) {
@@ -345,9 +370,8 @@ void bootstrap_both(const std::vector<double>& x, const std::vector<double>* y, 
     }
     scratch.push_back(value);
   }
-  std::sort(scratch.begin(), scratch.end());
-  plain = {quantile_of_sorted(scratch, 0.025), quantile_of_sorted(scratch, 0.975)};
-  expanded = {quantile_of_sorted(scratch, expanded_at), quantile_of_sorted(scratch, 1 - expanded_at)};
+  plain = {quantile_selected(scratch, 0.025), quantile_selected(scratch, 0.975)};
+  expanded = {quantile_selected(scratch, expanded_at), quantile_selected(scratch, 1 - expanded_at)};
 }
 
 bool covers(const Interval& i, double truth) { return i.low <= truth && truth <= i.high; }

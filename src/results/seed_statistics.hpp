@@ -42,6 +42,11 @@ double interquartile_mean(std::vector<double> x);
 // The q-quantile of sorted values with linear interpolation between order statistics (NumPy's
 // default), q in [0, 1].
 double quantile_of_sorted(const std::vector<double>& sorted, double q);
+// The same quantile of unsorted values, found by selection (std::nth_element: linear time, where
+// sorting the bootstrap's 10 000 resamples was the slowest step of `micarl claims`); `values` is
+// reordered. Equal to quantile_of_sorted of the sorted values, bit for bit (the same two order
+// statistics, the same formula).
+double quantile_selected(std::vector<double>& values, double q);
 
 // One resample: for each group (configuration), the indices of its drawn seeds.
 using SeedDraw = std::vector<std::vector<int>>;
