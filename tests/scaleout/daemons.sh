@@ -138,6 +138,9 @@ KbdInteractiveAuthentication no
 PermitRootLogin prohibit-password
 UsePAM no
 StrictModes no
+# Debian's bash reads ~/.bashrc in a shell started by sshd unless SHLVL says it is nested: without
+# this, root's profile here (pyenv's init) cost 0.7 s of each of the suite's hundred-odd logins.
+SetEnv SHLVL=1
 EOF
 cat > "$scratch/ssh/config" <<EOF
 Host micarl-test
