@@ -90,7 +90,7 @@ fan_in_ablations = micarl-Acrobot-v1-n50-eta1:fan50 micarl-Acrobot-v1-n50-eta1:f
 long_runs.CartPole-v1 = micarl-CartPole-v1-n10-eta0.1:fan10-long
 long_runs.Acrobot-v1 = micarl-Acrobot-v1-n50-eta1:fan200-long
 long_runs.Pendulum-v1 = micarl-Pendulum-v1-n50-eta0.1:fan50-long
-long_runs.MountainCar-v0 =
+long_runs.MountainCar-v0 = micarl-MountainCar-v0-n50-eta0.1:fan50-long micarl-MountainCar-v0-n10-eta0.1:fan10-long
 # What each environment's longer runs are asked (src/results/claims.cpp, long_questions): keeps-500
 # (does CartPole stay at 500?), residual (does the Bellman residual that the paper calls
 # persistent fall with more iterations, and the return rise?), learns (does MountainCar learn?).
