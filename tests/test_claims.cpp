@@ -732,23 +732,30 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   fs::remove_all(root);
 }
 
+namespace {
+// A scratch copy of the article's inputs that paper/blocks.sh reads besides claims.tex (minimal
+// ones), under `paper`, with `reproduce` as its REPRODUCE.md; `root` (the runs) emptied too.
+void blocks_scratch(const std::string& paper, const std::string& root, const std::string& reproduce) {
+  fs::remove_all(root);
+  fs::remove_all(paper);
+  for (const char* d : {"/paper/generated", "/configs", "/results/runs/sweep"}) fs::create_directories(paper + d);
+  fs::copy_file("paper/blocks.sh", paper + "/paper/blocks.sh");
+  fs::copy_file("configs/experiments.mk", paper + "/configs/experiments.mk");
+  std::ofstream(paper + "/configs/x.ini") << "n = 5\n";
+  std::ofstream(paper + "/paper/settings.md") << "| setting | value |\n|---|---|\n| n | 5 |\n";
+  std::ofstream(paper + "/REPRODUCE.md") << reproduce;
+  std::ofstream(paper + "/results/final.csv") << "config,runs\n";
+  std::ofstream(paper + "/results/final_seeds.csv") << "config,seed\n";
+}
+}  // namespace
+
 // paper/blocks.sh reads the article's MountainCar sentences (\learns, \learnsfrom, \theirended,
 // \inprogress) out of the rows A as claims_latex writes them: the script run on the real renderer's
 // output, at each stage of their runs, so that a change to a row's wording cannot silently turn the
 // article's sentences into "??" or into a wrong count.
 TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 runs, from the rows A as rendered") {
   const std::string root = "build/test_blocks_results", paper = "build/test_blocks";
-  fs::remove_all(root);
-  fs::remove_all(paper);
-  // A scratch copy of the article's inputs that blocks.sh reads besides claims.tex (minimal ones).
-  for (const char* d : {"/paper/generated", "/configs", "/results/runs/sweep"}) fs::create_directories(paper + d);
-  fs::copy_file("paper/blocks.sh", paper + "/paper/blocks.sh");
-  fs::copy_file("configs/experiments.mk", paper + "/configs/experiments.mk");
-  std::ofstream(paper + "/configs/x.ini") << "n = 5\n";
-  std::ofstream(paper + "/paper/settings.md") << "| setting | value |\n|---|---|\n| n | 5 |\n";
-  std::ofstream(paper + "/REPRODUCE.md") << "nothing generated\n";
-  std::ofstream(paper + "/results/final.csv") << "config,runs\n";
-  std::ofstream(paper + "/results/final_seeds.csv") << "config,seed\n";
+  blocks_scratch(paper, root, "nothing generated\n");
 
   // Ours at the paper's setting: seeds 1 and 2 of 5 learn, from rows 68 and 69.
   write_runs(root, "micarl-MountainCar-v0-n50-eta0.1",
@@ -842,20 +849,11 @@ TEST_CASE("verdict_kind: a verdict's kind, as the summary counts it and the repo
 // legend) as one longtable per table, its header ruled off and its legend after it.
 TEST_CASE("paper/blocks.sh: the coverage study's tables, one longtable each, each legend after its own table") {
   const std::string root = "build/test_blocks_coverage_results", paper = "build/test_blocks_coverage";
-  fs::remove_all(root);
-  fs::remove_all(paper);
-  for (const char* d : {"/paper/generated", "/configs", "/results/runs/sweep"}) fs::create_directories(paper + d);
-  fs::copy_file("paper/blocks.sh", paper + "/paper/blocks.sh");
-  fs::copy_file("configs/experiments.mk", paper + "/configs/experiments.mk");
-  std::ofstream(paper + "/configs/x.ini") << "n = 5\n";
-  std::ofstream(paper + "/paper/settings.md") << "| setting | value |\n|---|---|\n| n | 5 |\n";
-  std::ofstream(paper + "/results/final.csv") << "config,runs\n";
-  std::ofstream(paper + "/results/final_seeds.csv") << "config,seed\n";
-  std::ofstream(paper + "/REPRODUCE.md") << "text\n<!-- begin generated: coverage -->\n"
-                                            "| 95% interval, 5 seeds | a | b | c |\n|---|---|---|---|\n| t | 95.5% | 81% | – |\n\n"
-                                            "Legend five.\n\n"
-                                            "| 95% interval, 10 seeds | a | b | c |\n|---|---|---|---|\n| t | 94.7% | 84% | – |\n\n"
-                                            "Legend ten.\n<!-- end generated -->\nmore text\n";
+  blocks_scratch(paper, root,
+                 "text\n<!-- begin generated: coverage -->\n"
+                 "| 95% interval, 5 seeds | a | b | c |\n|---|---|---|---|\n| t | 95.5% | 81% | – |\n\nLegend five.\n\n"
+                 "| 95% interval, 10 seeds | a | b | c |\n|---|---|---|---|\n| t | 94.7% | 84% | – |\n\nLegend ten.\n"
+                 "<!-- end generated -->\nmore text\n");
   write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; });
   std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(inputs(root)));
   REQUIRE(testing::run_shell(paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
