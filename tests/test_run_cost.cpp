@@ -68,32 +68,46 @@ TEST_CASE("the MicaRL estimate grows with the network and with fewer environment
 
 TEST_CASE("with --fan-in, the estimates match the stored fan-in runs the model's memory term was fit to") {
   // Every fan-in configuration of the registry (its comparisons and its longer runs) that has stored
-  // runs: the estimate within 0.6 to 1.6 times the wall time of its fastest seed. The runs it was
-  // fit to were made two at a time, sharing the memory bandwidth that a fan-in iteration is bound
-  // by; one beside lighter work runs faster (MountainCar fan50 seed 1, beside a run of the authors'
-  // code: 284 s against 409 estimated). Counting multiply-adds alone, the model gave a sixth to a
-  // twelfth of the wall time.
+  // runs. The model's memory term was fit to runs made on a Zen 3 core: a native build there records
+  // march = znver3 with -march=native. Against the fastest of those seeds the estimate is within
+  // 0.6 to 1.6 times its wall time. They were made two at a time, sharing the memory bandwidth that a
+  // fan-in iteration is bound by; one beside lighter work runs faster (MountainCar fan50 seed 1,
+  // beside a run of the authors' code: 284 s against 409 estimated). Counting multiply-adds alone,
+  // the model gave a sixth to a twelfth of the wall time. A run built for a named -march (ARCH=) ran
+  // on another machine: its memory-bound iterations ran up to three times faster there (MountainCar
+  // n = 10 over 300 iterations on the Zen 5, beside the authors' code: 250 s against 732), so
+  // against those only the order of magnitude is checked (a quarter to four times).
   const auto registry = micarl::read_registry("configs/experiments.mk");
   std::vector<std::string> pairs = registry.words("fan_in_ablations");
   for (const auto& env : registry.words("envs"))
     for (const auto& pair : registry.words("long_runs." + env)) pairs.push_back(pair);
-  int compared = 0;
+  int compared = 0, elsewhere = 0;
   for (std::string config : pairs) {
     config[config.find(':')] = '-';
     const std::string dir = "results/runs/" + config;
     if (!std::filesystem::is_directory(dir)) continue;
-    double fastest = 0;
+    double fastest = 0, fastest_elsewhere = 0;  // on the fit's machine; on another
     for (const auto& [seed, csv] : micarl::seed_files_in(dir)) {
       const auto provenance = micarl::read_provenance(dir + "/seed" + std::to_string(seed) + ".provenance");
       const double wall = std::stod(provenance.at("wall_seconds"));
-      if (fastest == 0 || wall < fastest) fastest = wall;
+      const bool fit_machine = provenance.at("march") == "znver3" && provenance.at("cxxflags").find("-march=native") != std::string::npos;
+      double& best = fit_machine ? fastest : fastest_elsewhere;
+      if (best == 0 || wall < best) best = wall;
     }
-    if (fastest == 0) continue;
-    const double e = estimate("--config configs/" + config + ".ini");
-    INFO(config << ": estimate " << e << " s, fastest stored seed " << fastest << " s");
-    CHECK(e > 0.6 * fastest);
-    CHECK(e < 1.6 * fastest);
-    ++compared;
+    const double e = fastest || fastest_elsewhere ? estimate("--config configs/" + config + ".ini") : 0;
+    if (fastest > 0) {
+      INFO(config << ": estimate " << e << " s, fastest stored seed of the fit's machine " << fastest << " s");
+      CHECK(e > 0.6 * fastest);
+      CHECK(e < 1.6 * fastest);
+      ++compared;
+    }
+    if (fastest_elsewhere > 0) {
+      INFO(config << ": estimate " << e << " s, fastest stored seed of another machine " << fastest_elsewhere << " s");
+      CHECK(e > 0.25 * fastest_elsewhere);
+      CHECK(e < 4 * fastest_elsewhere);
+      ++elsewhere;
+    }
   }
   CHECK(compared >= 7);  // the CartPole, Acrobot and Pendulum comparisons and CartPole's longer run
+  CHECK(elsewhere >= 3);  // MountainCar's two comparisons and its n = 10 longer run, made on the Zen 5
 }

@@ -45,10 +45,11 @@ double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) 
   // --fan-in: the heads' passes over the whole feature store in every epoch, memory traffic that
   // the multiply-adds do not count (a state's features read per epoch, over the whole run). Its
   // cost per feature read is fit to the stored fan-in runs (results/runs/micarl-*-fan*, the
-  // fastest seed of each, made on a Zen 3 core without AVX-512: no fan-in run was made on the
-  // AVX-512 machine; they ran two at a time, sharing the memory bandwidth): 1.8e-9 to 2.9e-9 s
-  // over the seven configurations, 2.3e-9 their middle. In the full cascade the same reads come
-  // with the block's n multiply-adds per feature and are inside its constant.
+  // fastest seed of each of the first seven configurations, made on a Zen 3 core without AVX-512,
+  // two at a time, sharing the memory bandwidth): 1.8e-9 to 2.9e-9 s, 2.3e-9 their middle. (Those
+  // made later on the Zen 5 with an ARCH=znver3 build ran a memory-bound iteration up to three
+  // times faster: tests/test_run_cost.cpp.) In the full cascade the same reads come with the
+  // block's n multiply-adds per feature and are inside its constant.
   constexpr double kSecondsPerFeatureStreamed = 2.3e-9;
   double streamed = 0;
   if (s.fan_in == CascadeQNetwork::kAllUnits) {
