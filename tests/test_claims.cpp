@@ -664,7 +664,7 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   CHECK(rule.claim == "L");
   CHECK(rule.verdict == "holds");
   CHECK(rule.measured.find("the rule picks 4") != std::string::npos);
-  CHECK(rule.verdict10 == "not run (seeds 6-10 not stored)");
+  CHECK(rule.verdict10 == "not run (the longer runs are planned for seeds 1-5 only)");
   const ClaimCheck& residual = find(checks, "Acrobot micarl-Acrobot-v1-n50-eta1-fan200-long: the Bellman residual falls");
   CHECK(residual.verdict == "holds");
   CHECK(residual.measured.find("change of loss -0.8, 95% t interval") == 0);
@@ -699,6 +699,12 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
   in.long_runs["Acrobot-v1"].pop_back();
   CHECK(find(checks, "fan10-long: keeps 500").verdict == "holds");
   CHECK(find(checks, "fan10-long: does not fall back").verdict == "holds");
+  // With seeds 6-10 of the 1M-step side stored, a longer run's check is still not made at ten seeds.
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; }, 1e-3, 0.65, 1e-4, 10);
+  checks = evaluate_claims(in);
+  CHECK(find(checks, "fan10-long: keeps 500").verdict == "holds");
+  CHECK(find(checks, "fan10-long: keeps 500").verdict10 == "not run (the longer runs are planned for seeds 1-5 only)");
+  CHECK(find(checks, "fan10-long: keeps 500").measured10.empty());
   // The summary counts the paper's checks apart from these.
   CHECK(verdict_summary(checks).find(". Beyond the paper, the longer runs (L): ") != std::string::npos);
   // Each count's verb agrees with it: one holds, two are inconclusive.

@@ -400,6 +400,7 @@ struct Check {
   Criterion accepts;
   std::function<Measurement(Runs&)> measure;
   bool one_seed_grid = false;  // C5: the grid has one seed per setting, whatever the seed set
+  bool five_seeds_only = false;  // L: the longer runs are planned for the paper's seeds alone
 };
 
 std::string micarl_config(const ClaimInputs& in, const std::string& env) {
@@ -1335,13 +1336,13 @@ void add_long(std::vector<Check>& t, const ClaimInputs& in) {
       t.push_back({"L", name + ": its fan-in is the rule's (fixed before the runs)",
                    "one block (fan-in n) unless one block's comparison with the full cascade makes a difference and four "
                    "blocks' (4n) does not",
-                   between(0, 0), [longer](Runs& r) { return follows_fan_in_rule(r.inputs(), longer); }});
+                   between(0, 0), [longer](Runs& r) { return follows_fan_in_rule(r.inputs(), longer); }, false, true});
       const auto asks = in.long_asks.find(env);
       for (const auto& q : long_questions())
         if (asks != in.long_asks.end() && q.asks == asks->second)
           t.push_back({"L", name + ": " + q.what, q.criterion, q.accepts, [q, paper, longer](Runs& r) {
                          return q.measure(r(longer), r(paper));
-                       }});
+                       }, false, true});
     }
   }
 }
@@ -1443,6 +1444,9 @@ std::vector<ClaimCheck> evaluate_claims(const ClaimInputs& given) {
     c.verdict = verdict_of(check.accepts, m);
     if (check.one_seed_grid) {
       c.verdict10 = "as at seeds 1-5 (the grid has one seed per setting)";
+    } else if (check.five_seeds_only) {
+      // (Its 1M-step side may have seeds 6-10; the longer runs do not, and none is planned.)
+      c.verdict10 = std::string(kNotRun) + " (the longer runs are planned for seeds 1-5 only)";
     } else {
       ten_runs.touched.clear();
       const Measurement m10 = check.measure(ten_runs);
