@@ -18,14 +18,21 @@ double mean_of(const std::vector<double>& x) {
   return sum / static_cast<double>(x.size());
 }
 
+namespace {
+// The quantile a fraction of the way from one order statistic to the next (exact, also when
+// infinite, where the fraction is 0 or the two are equal).
+double between_order_statistics(double low, double high, double fraction) {
+  if (fraction == 0 || low == high) return low;
+  return low + fraction * (high - low);
+}
+}  // namespace
+
 double quantile_of_sorted(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return NAN;
   const double position = q * static_cast<double>(sorted.size() - 1);
   const size_t below = static_cast<size_t>(std::floor(position));
   const size_t above = std::min(below + 1, sorted.size() - 1);
-  const double fraction = position - static_cast<double>(below);
-  if (fraction == 0 || sorted[below] == sorted[above]) return sorted[below];  // exact, also when infinite
-  return sorted[below] + fraction * (sorted[above] - sorted[below]);
+  return between_order_statistics(sorted[below], sorted[above], position - static_cast<double>(below));
 }
 
 double quantile_selected(std::vector<double>& values, double q) {
@@ -37,9 +44,7 @@ double quantile_selected(std::vector<double>& values, double q) {
   const double low = *at;
   // The next order statistic: the smallest of those after it (all at least as large).
   const double high = below + 1 < values.size() ? *std::min_element(at + 1, values.end()) : low;
-  const double fraction = position - static_cast<double>(below);
-  if (fraction == 0 || low == high) return low;
-  return low + fraction * (high - low);
+  return between_order_statistics(low, high, position - static_cast<double>(below));
 }
 
 double median_of(std::vector<double> x) {
