@@ -175,13 +175,14 @@ def main(argv):
     missing = [f for f in THEIR_FILES if not os.path.isfile(os.path.join(code, f))]
     out = os.path.abspath(a.out)
     base = out[:-4] if out.endswith(".csv") else out
+    # How far a run is needs neither their code nor Gymnasium: its CSV, or its progress file
+    # (without their code, the checkpoint's settings cannot be compared with this command's).
+    if a.status and (os.path.exists(out) or not os.path.exists(base + ".checkpoint")):
+        print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
+        return 0
     if a.status and (missing or not os.path.isfile(os.path.join(gym_dir, "gymnasium", "__init__.py"))):
-        # How far a run is needs neither their code nor Gymnasium: its CSV, or its progress file
-        # (without their code, the checkpoint's settings cannot be compared with this command's).
         progress = base + ".progress"
-        if os.path.exists(out) or not os.path.exists(base + ".checkpoint"):
-            print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
-        elif os.path.exists(progress):
+        if os.path.exists(progress):
             kv = dict(l.split(" = ", 1) for l in open(progress).read().splitlines() if " = " in l)
             print(f"{a.out}: checkpoint at iteration {kv.get('iterations_reached', '?')} of {a.iterations} "
                   "(from its progress file; without AUTHORS_CODE and GYMNASIUM its settings are not compared)")
@@ -194,9 +195,6 @@ def main(argv):
     if not os.path.isfile(os.path.join(gym_dir, "gymnasium", "__init__.py")):
         die(f"GYMNASIUM={a.gymnasium}: no gymnasium/__init__.py there; `make authors-code` fetches it, "
             "or pass GYMNASIUM=DIR (the folder that holds gymnasium/)")
-    if a.status and (os.path.exists(out) or not os.path.exists(base + ".checkpoint")):
-        print(f"{a.out}: " + ("stored" if os.path.exists(out) else "not started"))
-        return 0
     if os.path.isdir(os.path.join(code, ".git")):
         import subprocess
         head = subprocess.run(["git", "-C", code, "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
