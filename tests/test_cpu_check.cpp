@@ -2,9 +2,12 @@
 // built for stops at once, with exit status 4 and a message naming what is missing.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_helpers.hpp"
 #include "common/cpu_check.hpp"
@@ -70,5 +73,39 @@ TEST_CASE("a program built for an extension this CPU lacks stops before main, ex
   CHECK(err.rfind("micarl: this CPU lacks ", 0) == 0);
   CHECK(err.find("avx512fp16, which this binary was built to use (it needs ") != std::string::npos);
   CHECK(err.find(" avx512fp16): build it on this machine (make)") != std::string::npos);
+#endif
+}
+
+// The provenance's CPU: family and model numbers beside the model name (a cloud names two
+// generations "AMD EPYC" alike), the first core's paragraph only, "model" not taken for "model name".
+TEST_CASE("provenance: the CPU's model name with its family and model, and its vector extensions") {
+  const std::string path = "build/test_cpuinfo.txt";
+  std::ofstream(path) << "processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 25\nmodel\t\t: 1\n"
+                         "model name\t: AMD EPYC Test\nflags\t\t: fpu sse2 fma avx2 avx512vl bmi2\n\n"
+                         "processor\t: 1\ncpu family\t: 99\nmodel\t\t: 9\nmodel name\t: Other\n"
+                         "flags\t\t: avx512f avx512_bf16\n\n";
+  const CpuDescription cpu = describe_cpu(path);
+  CHECK(cpu.model == "AMD EPYC Test (family 25, model 1)");
+  CHECK(cpu.vector_extensions == "fma avx2 avx512vl");
+  const CpuDescription none = describe_cpu("build/no_such_cpuinfo");
+  CHECK(none.model == "unknown");
+  CHECK(none.vector_extensions.rfind("none of ", 0) == 0);
+
+#if defined(__x86_64__)
+  // On this machine: the extensions named are exactly those the CPU reports having.
+  __builtin_cpu_init();
+  const CpuDescription here = describe_cpu();
+  std::istringstream words(here.vector_extensions);
+  std::vector<std::string> listed;
+  for (std::string w; words >> w;) listed.push_back(w);
+  const auto has = [&](const char* x) { return std::find(listed.begin(), listed.end(), x) != listed.end(); };
+  CHECK(has("avx2") == (__builtin_cpu_supports("avx2") != 0));
+  CHECK(has("fma") == (__builtin_cpu_supports("fma") != 0));
+  CHECK(has("avx512f") == (__builtin_cpu_supports("avx512f") != 0));
+  CHECK(has("avx512bw") == (__builtin_cpu_supports("avx512bw") != 0));
+  CHECK(here.model.find("(family ") != std::string::npos);
+  const std::string text = provenance_text(1.0, false);
+  CHECK(text.find("\ncpu = " + here.model + "\n") != std::string::npos);
+  CHECK(text.find("\ncpu_vector_extensions = " + here.vector_extensions + "\n") != std::string::npos);
 #endif
 }

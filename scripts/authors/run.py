@@ -465,13 +465,34 @@ def blas_library():
 
 
 def cpu_model():
+    """The first core's model name with its family and model numbers and the core count, as
+    build/micarl's provenance gives them ("AMD EPYC (family 26, model 2; 2 cores)")."""
+    return describe_cpu()[0]
+
+
+def describe_cpu(path="/proc/cpuinfo"):
+    """(model, vector extensions) of the first core in PATH, as src/io/provenance.cpp's describe_cpu."""
+    fields, flags = {}, []
     try:
-        for l in open("/proc/cpuinfo"):
-            if l.startswith("model name"):
-                return l.split(":", 1)[1].strip() + f" ({os.cpu_count()} cores)"
+        for l in open(path):
+            if not l.strip():
+                if fields:
+                    break
+                continue
+            k, _, v = l.partition(":")
+            k, v = k.strip(), v.strip()
+            if k == "flags":
+                flags = v.split()
+            elif k in ("model name", "cpu family", "model"):
+                fields[k] = v
     except OSError:
         pass
-    return platform.processor() or "unknown"
+    model = fields.get("model name") or platform.processor() or "unknown"
+    numbers = (f"family {fields['cpu family']}, model {fields['model']}; "
+               if "cpu family" in fields and "model" in fields else "")
+    model += f" ({numbers}{os.cpu_count()} cores)"
+    ext = [x for x in ("fma", "avx2", "avx512f", "avx512bw", "avx512vl", "avx512_bf16") if x in flags]
+    return model, " ".join(ext) or "none of fma avx2 avx512f avx512bw avx512vl avx512_bf16"
 
 
 def now():
@@ -528,6 +549,7 @@ def finish(a, out, prov_path, ckpt_path, state, msha, their_sha):
                                    else " (the system's)")),
         ("blas_threads", f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}"),
         ("cpu", cpu_model()),
+        ("cpu_vector_extensions", describe_cpu()[1]),
         ("env_id", a.env),
         ("nb_add_neurone_per_iter", a.n),
         ("eta", repr(a.eta)),

@@ -5,8 +5,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <ctime>
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
+#include <vector>
 #include <sstream>
 
 #include "common/cpu_check.hpp"
@@ -50,17 +52,6 @@ std::string shell_quoted(const std::string& word) {
   return q + "'";
 }
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  return "unknown";
-}
-
 std::string utc_now() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -78,6 +69,42 @@ std::string one_line(std::string s) {
 }
 
 }  // namespace
+
+// The CPU as /proc/cpuinfo describes its first core: the model name with its family and model
+// numbers ("AMD EPYC (family 25, model 1)"; a cloud's model name alone is often the same for
+// two generations), and which of the vector extensions that shape the kernels' speed it has.
+CpuDescription describe_cpu(const std::string& cpuinfo_path) {
+  std::ifstream in(cpuinfo_path);
+  std::string line, name, family, model;
+  std::vector<std::string> flags;
+  const auto value = [&line]() {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) return std::string();
+    const auto start = line.find_first_not_of(" \t", colon + 1);
+    return start == std::string::npos ? std::string() : line.substr(start);
+  };
+  const auto key_is = [&line](const std::string& key) {
+    return line.rfind(key, 0) == 0 && line.find_first_not_of(" \t", key.size()) != std::string::npos &&
+           line[line.find_first_not_of(" \t", key.size())] == ':';
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() && !name.empty()) break;  // the end of the first core's paragraph
+    if (key_is("model name")) name = value();
+    else if (key_is("cpu family")) family = value();
+    else if (key_is("model")) model = value();
+    else if (key_is("flags")) {
+      std::istringstream words(value());
+      for (std::string w; words >> w;) flags.push_back(w);
+    }
+  }
+  CpuDescription cpu;
+  cpu.model = name.empty() ? "unknown" : name;
+  if (!family.empty() && !model.empty()) cpu.model += " (family " + family + ", model " + model + ")";
+  for (const char* x : {"fma", "avx2", "avx512f", "avx512bw", "avx512vl", "avx512_bf16"})
+    if (std::find(flags.begin(), flags.end(), x) != flags.end()) cpu.vector_extensions += (cpu.vector_extensions.empty() ? "" : " ") + std::string(x);
+  if (cpu.vector_extensions.empty()) cpu.vector_extensions = "none of fma avx2 avx512f avx512bw avx512vl avx512_bf16";
+  return cpu;
+}
 
 void record_command_line(int argc, char** argv) {
   std::string text;
@@ -123,12 +150,14 @@ std::string build_info_text() {
 }
 
 std::string provenance_text(double wall_seconds, bool resumed) {
+  const CpuDescription cpu = describe_cpu();
   std::ostringstream out;
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%.1f", wall_seconds);
   out << "# Where this result comes from (written by build/micarl when the run completed).\n"
       << build_info_text()
-      << "cpu = " << one_line(cpu_model()) << "\n"
+      << "cpu = " << one_line(cpu.model) << "\n"
+      << "cpu_vector_extensions = " << one_line(cpu.vector_extensions) << "\n"
       << "finished = " << utc_now() << "\n"
       << "wall_seconds = " << seconds << "\n"
       << "resumed_from_checkpoint = " << (resumed ? "yes" : "no") << "\n"

@@ -23,6 +23,16 @@ std::string build_isa();
 // (`micarl build-info` prints it).
 std::string build_info_text();
 
+// The CPU a run ran on, from CPUINFO (/proc/cpuinfo): `model` is the first core's model name with
+// its family and model numbers ("AMD EPYC (family 26, model 2)"), `vector_extensions` those of
+// fma, avx2, avx512f, avx512bw, avx512vl, avx512_bf16 it lists, in that order. A file that does
+// not exist or lacks the lines gives "unknown" and none.
+struct CpuDescription {
+  std::string model;
+  std::string vector_extensions;
+};
+CpuDescription describe_cpu(const std::string& cpuinfo_path = "/proc/cpuinfo");
+
 // The provenance text of a run that took `wall_seconds` (resumed: it went on from a checkpoint).
 std::string provenance_text(double wall_seconds, bool resumed);
 

@@ -165,8 +165,31 @@ def test_time_left(tmp):
     check("time-left: a progress file without seconds is an error naming it (exit 2)", rc == 2 and broken in err, err)
 
 
+def harness_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("authors_run", HARNESS)
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+def test_cpu_description(tmp):
+    """The provenance's CPU, as build/micarl's (tests/test_cpu_check.cpp reads the same text): the
+    first core's model name with family and model, "model" not taken for "model name"."""
+    path = os.path.join(tmp, "cpuinfo")
+    with open(path, "w") as f:
+        f.write("processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 25\nmodel\t\t: 1\n"
+                "model name\t: AMD EPYC Test\nflags\t\t: fpu sse2 fma avx2 avx512vl bmi2\n\n"
+                "processor\t: 1\ncpu family\t: 99\nmodel\t\t: 9\nmodel name\t: Other\n"
+                "flags\t\t: avx512f avx512_bf16\n\n")
+    got = harness_module().describe_cpu(path)
+    check("the provenance's CPU: model name (family, model; cores) and the vector extensions of the first core",
+          got == (f"AMD EPYC Test (family 25, model 1; {os.cpu_count()} cores)", "fma avx2 avx512vl"), str(got))
+
+
 def run_tests(code, gym, tmp):
     test_time_left(tmp)
+    test_cpu_description(tmp)
     j = lambda *p: os.path.join(tmp, *p)
 
     # 1. One uninterrupted run: the reference.
@@ -182,6 +205,10 @@ def run_tests(code, gym, tmp):
           prov.get("resumed_from_checkpoint") == "no" and prov.get("iterations_reached") == "3" and "torch" in prov
           and len(prov.get("authors_code_commit", "")) == 40 and ref_sha is not None, str(prov)[:300])
     text = open(ref[:-4] + ".provenance").read()
+    here = harness_module().describe_cpu()
+    check("its provenance names this CPU's family and model and its vector extensions",
+          prov.get("cpu") == here[0] and prov.get("cpu_vector_extensions") == here[1] and "(family " in here[0],
+          f"{prov.get('cpu')!r} / {prov.get('cpu_vector_extensions')!r}")
     check("the provenance names the third-party folders by variable, not by where they are here",
           code not in text and gym not in text and "$AUTHORS_CODE" in text, text[-400:])
     check("no checkpoint, progress file or lock is left beside a finished run",
