@@ -151,7 +151,10 @@ void cartpole_iterations() {
 }
 
 // Seconds of one iterate() (collection, block, 64 epochs, merge; no evaluation) for Acrobot, n = 50,
-// at iterations 50, 100, 200 and 300 (a network of i - 1 random frozen blocks), for the paper's
+// at iterations 50, 100, 200 and 300 (a network of i - 2 random frozen blocks, then one iteration
+// untimed, so that the timed one finds the feature store's pages already touched up to the
+// previous iteration's width, as in a run: a fresh agent at i = 300 would first zero 600 MB of
+// pages that a run touched long before), for the paper's
 // cascade and for --fan-in 50; and each one's log-log slope over the four (least squares): about 2
 // when acting's quadratic cost dominates, at most 1 when the cost per iteration grows linearly;
 // and from each fit a whole run (1M steps full, 3M steps with the fan-in) and their ratio.
@@ -171,9 +174,10 @@ void cost() {
       s.fan_in = fan_in;
       MicaRL agent("Acrobot-v1", s, 1);
       Rng rng(5);
-      grow_randomly(agent.mutable_network(), i - 1, rng);
+      grow_randomly(agent.mutable_network(), i - 2, rng);
+      agent.iterate();  // iteration i - 1, untimed: the store's pages touched, as a run leaves them
       const auto start = thread_cpu_clock::now();
-      agent.iterate();
+      agent.iterate();  // iteration i
       const double seconds = seconds_since(start);
       report(("micarl_acrobot_n50_" + name + "_iteration_" + std::to_string(i)).c_str(), seconds, "s");
       const double x = std::log(double(i)), y = std::log(seconds);
