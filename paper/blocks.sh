@@ -73,7 +73,9 @@ while IFS= read -r sel; do
       printf "\\bottomrule\n\\end{longtable}}\n"
     }' "$claims"
 done <<< "$selections"
-echo '\newcommand{\verdicts}[2]{\csname verdicts:#1\endcsname{#2}}'
+# Room for the caption, the header and a first row of up to ten lines (with less, longtable
+# once began a table at a page's foot and set its running header above its caption on the next).
+echo '\newcommand{\verdicts}[2]{\needspace{18\baselineskip}\csname verdicts:#1\endcsname{#2}}'
 
 # --- Seeds that learn MountainCar, theirs and ours, as the rows A measure them -------------------
 # \learns{ours|theirs}{SETTING}: "2 of 3" (SETTING: n10-eta1, n10-eta5, n50-eta0.1, n50-eta0.1-envs1,
@@ -179,14 +181,17 @@ awk '/^\\newcommand\{\\costtable\}/ { inside = 1; next }
      END { sub(/ +$/, "", note); printf "\\newcommand{\\costnote}{%s}\n", note }' "$claims"
 
 # --- The coverage study: REPRODUCE.md's generated block, as LaTeX (a longtable per table of it,
-# at five seeds and at ten, each followed by its legend) ------------------------------------------
+# at five seeds and at ten, each after \coveragecaption{SEEDS}{K}, the article's caption of the
+# K-th table, in \uncaptioned (longtable's own step of the table counter undone), and followed
+# by its legend) ----------------------------------------------------------------------------------
 awk 'function tex(s) { gsub(/%/, "\\%", s); gsub(/\|/, "\\textbar{}", s); return s }
-     function close_table() { if (rows != "") out = out sprintf("\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.4\\linewidth-2\\tabcolsep\\relax}*{3}{>{\\raggedright\\arraybackslash}p{\\dimexpr 0.2\\linewidth-2\\tabcolsep\\relax}}@{}}\n\\toprule %s\\bottomrule\n\\end{longtable}\n", rows); rows = ""; count = 0 }
+     function close_table() { if (rows != "") out = out sprintf("\\coveragecaption{%s}{%d}\n\\uncaptioned{\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.4\\linewidth-2\\tabcolsep\\relax}*{3}{>{\\raggedright\\arraybackslash}p{\\dimexpr 0.2\\linewidth-2\\tabcolsep\\relax}}@{}}\n\\toprule %s\\bottomrule\n\\end{longtable}}\n", seeds, ++tables, rows); rows = ""; count = 0 }
      function close_note() { if (note != "") { sub(/ +$/, "", note); out = out note "\n\n" }; note = "" }
      /^<!-- begin generated: coverage -->/ { inside = 1; next }
      /^<!-- end generated -->/ { inside = 0 }
      !inside || !NF || /^\|---/ { next }
      /^\| / { if (count == 0) close_note(); line = $0; sub(/^\| /, "", line); sub(/ \|$/, "", line); n = split(line, f, / \| /)
+              if (count == 0) { seeds = "?"; if (match(f[1], /[0-9]+ seeds/)) seeds = substr(f[1], RSTART, RLENGTH - 6) }
               row = ""; for (i = 1; i <= n; ++i) row = row (i > 1 ? " & " : "") tex(f[i])
               rows = rows row (++count == 1 ? " \\\\ \\midrule\n" : " \\\\\n"); next }
      { close_table(); note = note tex($0) " " }

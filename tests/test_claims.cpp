@@ -559,6 +559,9 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   CHECK(latex_text("50% of {a_b} & `--envs 1` is **bold**, x >= 1") ==
         "50\\% of \\{a\\_b\\} \\& \\texttt{--envs 1} is \\textbf{bold}, x \\textgreater{}= 1");
   CHECK(latex_text("(--envs 1) and `--envs 1`") == "(-{}-envs 1) and \\texttt{--envs 1}");  // no en dash ligature
+  // A path and a list of seeds may break after their slashes and commas; prose's ", " and " / " as typed.
+  CHECK(latex_text("results/runs/x/seed{6,7}.csv, a / b") ==
+        "results/\\allowbreak{}runs/\\allowbreak{}x/\\allowbreak{}seed\\{6,\\allowbreak{}7\\}.csv, a / b");
   const std::string root = "build/test_claims_latex";
   fs::remove_all(root);
   write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int seed) { return 495.0 + seed; });
@@ -574,6 +577,14 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
                    latex_text("**" + c.verdict10 + "**" + (c.measured10.empty() ? "" : ": " + c.measured10)) + " \\\\") !=
           std::string::npos);
   }
+  // A bar in a cell (an absolute value): LaTeX's bar, not the Markdown table's escaped "\|".
+  auto barred = checks;
+  barred[0].measured10 = "ours 1 over 5 seeds (the difference over |their mean|)";
+  barred[0].measured = "spread / |mean|";
+  const std::string bars = claims_latex(barred, ablations);
+  CHECK(bars.find("over \\textbar{}their mean\\textbar{})") != std::string::npos);
+  CHECK(bars.find("spread / \\textbar{}mean\\textbar{}") != std::string::npos);
+  CHECK(bars.find("\\textbackslash{}") == std::string::npos);
   // A pair not run (no envs1 runs here): its four cells are dashes, not its markdown's paths.
   REQUIRE(ablations[0].verdict == "not run");
   CHECK(tex.find(latex_text(ablations[0].choice) + " & " + latex_text(ablations[0].baseline) +
@@ -852,7 +863,11 @@ TEST_CASE("verdict_kind: a verdict's kind, as the summary counts it and the repo
 }
 
 // \coveragetable: REPRODUCE.md's coverage block (a table at five seeds and one at ten, each with its
-// legend) as one longtable per table, its header ruled off and its legend after it.
+// legend) as one longtable per table, each after its caption's hook (its seeds and its rank), its
+// header ruled off and its legend after it.
+namespace {
+bool legend_order_ok(size_t a, size_t b, size_t c) { return a != std::string::npos && a < b && b < c; }
+}  // namespace
 TEST_CASE("paper/blocks.sh: the coverage study's tables, one longtable each, each legend after its own table") {
   const std::string root = "build/test_blocks_coverage_results", paper = "build/test_blocks_coverage";
   blocks_scratch(paper, root,
@@ -868,6 +883,11 @@ TEST_CASE("paper/blocks.sh: the coverage study's tables, one longtable each, eac
   REQUIRE(at != std::string::npos);
   const std::string table = tex.substr(at, tex.find("\n}\n", at) - at);
   CAPTURE(table);
+  const size_t caption5 = table.find("\\coveragecaption{5}{1}\n\\uncaptioned{\\begin{longtable}");
+  const size_t caption10 = table.find("\\coveragecaption{10}{2}\n\\uncaptioned{\\begin{longtable}");
+  CHECK(caption5 != std::string::npos);
+  CHECK(caption10 != std::string::npos);
+  CHECK(legend_order_ok(caption5, table.find("Legend five."), caption10));
   const size_t first = table.find("\\toprule 95\\% interval, 5 seeds & a & b & c \\\\ \\midrule\nt & 95.5\\% & 81\\% & – \\\\\n\\bottomrule");
   const size_t legend5 = table.find("Legend five.");
   const size_t second = table.find("\\toprule 95\\% interval, 10 seeds & a & b & c \\\\ \\midrule\nt & 94.7\\% & 84\\% & – \\\\\n\\bottomrule");
