@@ -217,6 +217,14 @@ $(foreach e,$(envs),$(eval BEST_$e := n$(best_n.$e)-eta$(best_eta.$e)))
 
 MAIN_CONFIGS := $(foreach e,$(ENVS),micarl-$e-$(BEST_$e) $(foreach b,$(baselines),$b-$e))
 N_CONFIGS    := $(foreach e,$(ENVS),$(foreach n,$(figure_n),micarl-$e-n$n-eta$(best_eta.$e)))
+# The article's tables of final values (paper/blocks.sh's \finals{NAME}, from FINALS_NAME): zoom,
+# the configurations of paper Fig. 3; others, each other environment's paper setting, the
+# ablations of it and the baselines; n, those of paper Fig. 5.
+FINALS_zoom   = $(foreach e,$(zoom_envs),micarl-$e-$(BEST_$e) $(foreach b,$(baselines),$b-$e))
+FINALS_others = $(foreach e,$(filter-out $(zoom_envs),$(ENVS)),micarl-$e-$(BEST_$e) \
+                  $(foreach a,$(ABLATIONS),$(if $(filter micarl-$e-$(BEST_$e),$(firstword $(subst :, ,$a))),$(subst :,-,$a))) \
+                  $(foreach b,$(baselines),$b-$e))
+FINALS_n      = $(N_CONFIGS)
 runs_of = $(foreach c,$(1),$(foreach s,$(or $(2),$(SEEDS)),$(RESULTS)/runs/$c/seed$s.csv))
 means_of = $(foreach c,$(1),$(RESULTS)/mean/$c.csv)
 
@@ -422,7 +430,7 @@ paper: deps
 	$(BUILD)/micarl claims $(CLAIMS_ARGS) --latex paper/generated/claims.tex > /dev/null
 	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
 	  --latex paper/generated/final.tex --results results --seeds $(SEEDS)
-	paper/blocks.sh
+	FINALS_zoom="$(strip $(FINALS_zoom))" FINALS_others="$(strip $(FINALS_others))" FINALS_n="$(strip $(FINALS_n))" paper/blocks.sh
 	cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error -quiet article.tex
 	@echo "paper/article.pdf"
 

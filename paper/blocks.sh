@@ -130,9 +130,15 @@ echo '\newcommand{\learns}[2]{\ifcsname learns:#1:#2\endcsname\csname learns:#1:
 echo '\newcommand{\notrun}[1]{\csname notrun:#1\endcsname}'
 
 # --- Final values: NAME and its configurations ---------------------------------------------------
-finals='zoom micarl-CartPole-v1-n10-eta0.1 dqn-CartPole-v1 a2c-CartPole-v1 micarl-Acrobot-v1-n50-eta1 dqn-Acrobot-v1 a2c-Acrobot-v1 micarl-Pendulum-v1-n50-eta0.1 dqn-Pendulum-v1 a2c-Pendulum-v1
-mountaincar micarl-MountainCar-v0-n50-eta0.1 micarl-MountainCar-v0-n50-eta0.1-envs1 dqn-MountainCar-v0 a2c-MountainCar-v0
-n micarl-CartPole-v1-n10-eta0.1 micarl-CartPole-v1-n20-eta0.1 micarl-CartPole-v1-n50-eta0.1 micarl-Acrobot-v1-n10-eta1 micarl-Acrobot-v1-n20-eta1 micarl-Acrobot-v1-n50-eta1 micarl-Pendulum-v1-n10-eta0.1 micarl-Pendulum-v1-n20-eta0.1 micarl-Pendulum-v1-n50-eta0.1 micarl-MountainCar-v0-n10-eta0.1 micarl-MountainCar-v0-n20-eta0.1 micarl-MountainCar-v0-n50-eta0.1'
+# The tables and their configurations come from the registry through make paper (the Makefile's
+# FINALS_NAME): none is typed here.
+finals=""
+for name in zoom others n; do
+  var=FINALS_$name
+  [[ -n ${!var:-} ]] || { echo "paper/blocks.sh: $var is not set (make paper sets it from configs/experiments.mk)" >&2; exit 2; }
+  finals+="$name ${!var}"$'\n'
+done
+finals=${finals%$'\n'}
 while read -r name configs; do
   awk -v name="$name" -v configs="$configs" -F, '
     function g(x) { return x == "nan" || x == "" ? "--" : sprintf("%.4g", x) }

@@ -28,12 +28,13 @@ done < "$registry"
 # The files that read the experiments (not the registry itself, nor the tests' fixtures).
 files=()
 for f in "$root"/Makefile "$root"/figures/*.gp "$root"/figures/*.sh "$root"/src/results/*.cpp "$root"/src/results/*.hpp \
-         "$root"/tests/check_results.sh "$root"/scripts/*; do
+         "$root"/tests/check_results.sh "$root"/scripts/* "$root"/paper/blocks.sh; do
   [[ -f $f ]] && files+=("$f")
 done
 
 quote() { sed 's/[.[\*^$()+?{|]/\\&/g' <<< "$1"; }
-sep="[[:space:]]*[\"',]*[[:space:]]*[\"',]*[[:space:]]*"
+# Between two words of a list: at least one space, quote or comma ("1 5", "1, 5", '1','5'; not "15").
+sep="[[:space:]\"',]+"
 patterns=() names=()
 read -ra envs <<< "${lists[envs]:-}"
 for a in "${envs[@]}"; do

@@ -752,6 +752,9 @@ TEST_CASE("the longer runs: the fan-in rule checked from the runs' settings, and
 namespace {
 // A scratch copy of the article's inputs that paper/blocks.sh reads besides claims.tex (minimal
 // ones), under `paper`, with `reproduce` as its REPRODUCE.md; `root` (the runs) emptied too.
+// The final-value tables' configurations, as make paper passes them (any will do here).
+const std::string kFinals = "FINALS_zoom=micarl-CartPole-v1-n10-eta0.1 FINALS_others=micarl-CartPole-v1-n10-eta0.1 "
+                            "FINALS_n=micarl-CartPole-v1-n10-eta0.1 ";
 void blocks_scratch(const std::string& paper, const std::string& root, const std::string& reproduce) {
   fs::remove_all(root);
   fs::remove_all(paper);
@@ -788,7 +791,7 @@ TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 
   // The four macros of the n = 50 setting, as blocks.sh defines them from the rendered rows.
   auto macros = [&] {
     std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(inputs(root)));
-    REQUIRE(testing::run_shell(paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
+    REQUIRE(testing::run_shell(kFinals + paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
     std::map<std::string, std::string> found;
     for (const auto& line : testing::read_lines(paper + "/paper/generated/blocks.tex"))
       for (const std::string name : {"learns:ours", "learns:theirs", "learnsfrom:ours", "learnsfrom:theirs", "theirended", "inprogress"}) {
@@ -877,7 +880,10 @@ TEST_CASE("paper/blocks.sh: the coverage study's tables, one longtable each, eac
                  "<!-- end generated -->\nmore text\n");
   write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 500.0; });
   std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(inputs(root)));
-  REQUIRE(testing::run_shell(paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
+  // Without the final-value tables' configurations (make paper passes them): exit 2, the variable named.
+  CHECK(testing::run_shell("FINALS_zoom= " + paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 2);
+  CHECK(testing::read_text(paper + "/out").find("FINALS_zoom is not set") != std::string::npos);
+  REQUIRE(testing::run_shell(kFinals + paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
   const std::string tex = testing::read_text(paper + "/paper/generated/blocks.tex");
   const size_t at = tex.find("\\newcommand{\\coveragetable}{%");
   REQUIRE(at != std::string::npos);

@@ -88,8 +88,9 @@ TEST_CASE("no literal configuration list outside the registry; the check fails o
   // and a list in a comment (prose) not.
   const std::string root = "build/test_literal_lists";
   fs::remove_all(root);
-  for (const char* dir : {"configs", "figures", "src/results", "tests", "scripts"}) fs::create_directories(root + "/" + dir);
-  for (const char* file : {"configs/experiments.mk", "Makefile", "figures/n.gp", "src/results/claims.hpp", "tests/check_results.sh"})
+  for (const char* dir : {"configs", "figures", "src/results", "tests", "scripts", "paper"}) fs::create_directories(root + "/" + dir);
+  for (const char* file : {"configs/experiments.mk", "Makefile", "figures/n.gp", "src/results/claims.hpp", "tests/check_results.sh",
+                           "paper/blocks.sh"})
     fs::copy_file(file, root + "/" + file);
   REQUIRE(run_shell("tests/no_literal_lists.sh " + root + " > " + root + ".out 2>&1") == 0);
   const auto append = [&](const std::string& file, const std::string& line) {
@@ -101,6 +102,8 @@ TEST_CASE("no literal configuration list outside the registry; the check fails o
   const int hpp = append("src/results/claims.hpp", "inline const std::vector<int> kSeeds = {1, 2, 3, 4, 5};");
   const int mk = append("Makefile", "SWEEP_ETA := 0.01 0.1 0.5 1 5");
   const int sh = append("tests/check_results.sh", "for seed in 6 7 8 9 10; do :; done");
+  const int blocks = append("paper/blocks.sh", "finals='zoom micarl-CartPole-v1-n10-eta0.1 a2c-CartPole-v1 micarl-Acrobot-v1-n50-eta1'");
+  const int fifteen = append("paper/blocks.sh", "it = substr(part, RSTART + 15, RLENGTH - 15)");  // "15" is not the list "1 5"
   CHECK(run_shell("tests/no_literal_lists.sh " + root + " > " + root + ".out 2>&1") == 1);
   const std::string out = read_text(root + ".out");
   CAPTURE(out);
@@ -109,7 +112,9 @@ TEST_CASE("no literal configuration list outside the registry; the check fails o
   CHECK(out.find("src/results/claims.hpp:" + std::to_string(hpp) + ": ") != std::string::npos);
   CHECK(out.find("Makefile:" + std::to_string(mk) + ": the registry's sweep_eta") != std::string::npos);
   CHECK(out.find("tests/check_results.sh:" + std::to_string(sh) + ": ") != std::string::npos);
-  CHECK(out.find("no_literal_lists: 4 literal configuration lists") != std::string::npos);
+  CHECK(out.find("paper/blocks.sh:" + std::to_string(blocks) + ": two environments of the registry's envs") != std::string::npos);
+  CHECK(out.find("paper/blocks.sh:" + std::to_string(fifteen) + ":") == std::string::npos);
+  CHECK(out.find("no_literal_lists: 5 literal configuration lists") != std::string::npos);
   fs::remove_all(root);
   std::remove((root + ".out").c_str());
   std::remove("build/test_literal_lists.out");
