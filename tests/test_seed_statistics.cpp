@@ -257,17 +257,29 @@ TEST_CASE("t and Welch intervals by hand") {
   CHECK_THROWS(t_interval({1}));
 }
 
+namespace {
+
+// The coverage of the study's row whose population and method start with these words.
+double coverage_of(const CoverageStudy& study, const std::string& population, const std::string& method) {
+  for (const auto& r : study.rows)
+    if (r.population.rfind(population, 0) == 0 && r.method.rfind(method, 0) == 0) return r.coverage;
+  FAIL("no row " << population << " / " << method);
+  return 0.0;
+}
+
+// The five-seed study (4 000 trials, fixed stream), made once for the cases that read it.
+const CoverageStudy& five_seed_study() {
+  static const CoverageStudy study = coverage_study();
+  return study;
+}
+
+}  // namespace
+
 TEST_CASE("coverage at five seeds: the t interval covers a normal mean at least 93% of the time") {
-  const CoverageStudy study = coverage_study();  // 4 000 trials, fixed stream
+  const CoverageStudy& study = five_seed_study();
   CHECK(study.trials == 4000);
   CHECK(study.seeds == 5);
-  std::string shown;
-  auto coverage = [&](const std::string& population, const std::string& method) {
-    for (const auto& r : study.rows)
-      if (r.population.rfind(population, 0) == 0 && r.method.rfind(method, 0) == 0) return r.coverage;
-    FAIL("no row " << population << " / " << method);
-    return 0.0;
-  };
+  auto coverage = [&](const std::string& population, const std::string& method) { return coverage_of(study, population, method); };
   for (const auto& r : study.rows) {
     if (std::isnan(r.coverage)) continue;  // Clopper-Pearson: the two-point population only
     char line[200];
@@ -289,22 +301,14 @@ TEST_CASE("coverage at five seeds: the t interval covers a normal mean at least 
 TEST_CASE("coverage at ten seeds (the verdicts with seeds 6-10): t and Welch cover a normal mean, the bootstrap nearly") {
   const CoverageStudy study = coverage_study(kCoverageTrials, 10);
   CHECK(study.seeds == 10);
-  auto coverage = [&](const std::string& population, const std::string& method) {
-    for (const auto& r : study.rows)
-      if (r.population.rfind(population, 0) == 0 && r.method.rfind(method, 0) == 0) return r.coverage;
-    FAIL("no row " << population << " / " << method);
-    return 0.0;
-  };
+  auto coverage = [&](const std::string& population, const std::string& method) { return coverage_of(study, population, method); };
   CHECK(coverage("normal", "Student t, mean") >= 0.93);
   CHECK(coverage("normal", "Welch") >= 0.93);
   CHECK(coverage("two-point", "Clopper-Pearson") >= 0.95);
   CHECK(coverage("two-point", "Newcombe") >= 0.93);
   // At ten seeds the expanded bootstrap comes closer to 95% than at five.
-  const CoverageStudy five = coverage_study();
-  double at_five = 0;
-  for (const auto& r : five.rows)
-    if (r.population.rfind("normal", 0) == 0 && r.method == "expanded percentile bootstrap, mean") at_five = r.coverage;
-  CHECK(coverage("normal", "expanded percentile bootstrap, mean") > at_five);
+  CHECK(coverage("normal", "expanded percentile bootstrap, mean") >
+        coverage_of(five_seed_study(), "normal", "expanded percentile bootstrap, mean"));
   CHECK(coverage("normal", "expanded percentile bootstrap, mean") >= 0.93);
 }
 
