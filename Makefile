@@ -39,7 +39,8 @@ LIB_OBJ  := $(LIB_SRC:%.cpp=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/obj/%.o)
 
 # Debian packages the project needs; `make deps` installs the missing ones (sudo if not root).
-DEBIAN_PACKAGES := g++ make libeigen3-dev libboost-program-options-dev doctest-dev gnuplot-nox
+# poppler-utils: pdftotext, with which the tests measure the figures' text as printed.
+DEBIAN_PACKAGES := g++ make libeigen3-dev libboost-program-options-dev doctest-dev gnuplot-nox poppler-utils
 
 .PHONY: all deps test test-portable bench help clean
 .DEFAULT_GOAL := all
@@ -399,7 +400,8 @@ MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
 figures: $(FIGURES:%=figure-%)
 $(FIGURES:%=figure-%): figure-%: deps
 	@figures/stored_means.sh "$(MAKE_BINARY)" "$(SEEDS)" $(FIGURE_CONFIGS_$*)
-	@$(if $(filter final,$*),$(MAKE) --no-print-directory final-values)
+	@# final and grid read results/final_seeds.csv: brought up to date first.
+	@$(if $(filter final grid,$*),$(MAKE) --no-print-directory final-values)
 	@for fmt in png pdf; do \
 	  gnuplot -e "$(GNUPLOT_VARS); fmt='$$fmt'" figures/$*.gp 2> >(grep -v 'Cannot find or open file' >&2) || exit 2; \
 	done

@@ -4,11 +4,24 @@
 # The curve is MicaRL's training reward, the one their code logs. Ours: seeds 1 to `paper_seeds`;
 # theirs: every run of theirs stored there and, lighter, each run in progress as far as it has
 # come (a run that keeps no progress file, not at all; the authors-runs table of REPRODUCE.md
-# says how far each is).
+# says how far each is). One key for all the panels at the top. Where the curves coincide
+# (MountainCar's -200) each stays visible: ours thin and drawn first, theirs dashed over them, a
+# run in progress dotted and marked with a circle every 5 rows, drawn last.
 load "figures/common.gp"
 band_suffix = ""  # (no band here)
-eval terminal("authors", 1800, 1500, 11)
 pairs = authors_figure
+columns = 2
+panel_rows = (words(pairs) + columns - 1) / columns
+# Inches: the frames' left edge, the gap between the columns, the right margin; the header's and
+# the key's room; per row the room above its frames (a title of two lines) and below them (tick
+# labels and a gap); a frame's height, from the rows to fill at most 8.45 inches (1.6 at most).
+left = 0.7; gap_x = 0.55; right = 0.12; header = 0.54; above = 0.4; below = 0.36
+height = (8.45 - header - 0.42 + below) / panel_rows - above - below
+height = height < 1.6 ? height : 1.6
+figure_in = header + panel_rows * (above + height + below) + 0.42 - below
+fig_w = 1800; fig_h = int(fig_w * figure_in / pdf_width + 0.5)
+eval terminal("authors", fig_w, fig_h, png_points(fig_w))
+width = (pdf_width - left - right - (columns - 1) * gap_x) / columns
 # A panel's title: our configuration's name less its "micarl-" (and "sweep/": "(the grid)").
 drop(s, prefix) = strstrt(s, prefix) == 1 ? s[strlen(prefix) + 1:] : s
 short_name(config) = strstrt(config, "sweep/") == 1 ? drop(drop(config, "sweep/"), "micarl-")." (the grid)" : drop(config, "micarl-")
@@ -22,28 +35,57 @@ theirs(pair) = system("ls results/".suffix_of(pair)."*.csv 2>/dev/null")
 in_progress(pair) = system("grep -l '^steps = ' results/".suffix_of(pair)."*.progress 2>/dev/null")
 progress_rows(file) = "< awk -F' = ' '$1 == \"steps\" { n = split($2, s, \" \") } $1 == \"reward\" { split($2, r, \" \") } " . \
                       "END { print \"steps,reward\"; for (i = 1; i <= n; ++i) print s[i] \",\" r[i] }' ".file
-columns = 3
-set multiplot layout (words(pairs) + columns - 1) / columns,columns title "each seed's training reward: ours (blue, seeds 1-5) against the authors' code run here (red, their seeds; light red: a run in progress so far)" scale 1,0.96
-set key outside top center horizontal samplen 2 nobox
-# A margin above and below the data: curves that stay at an extreme (MountainCar's -200) stay visible.
-set offsets 0, 0, graph 0.04, graph 0.04
-set xlabel "environment steps (millions)"
+# The three kinds of curve.
+set style line 21 lw 1 lc rgb "#1f77b4"
+set style line 22 lw 2.2 dt 2 lc rgb "#d62728"
+set style line 23 lw 2.2 dt 3 lc rgb "#ff9896" pt 6 ps 0.6 pointinterval 5
+any_running = 0
+do for [p = 1:words(pairs)] { any_running = any_running + words(in_progress(word(pairs, p))) }
+set multiplot title sprintf("each seed's training reward: ours (seeds 1-%d) against the authors' code run here (their seeds)", paper_seeds)
+unset key
+unset xlabel
+unset ylabel
+set label 1 "environment steps (millions)" at screen at_x(left + (pdf_width - left - right) / 2), at_y(figure_in - 0.12) center
+# The key, a line under the header, drawn with the first panel: an entry at each of three places.
+eval key_entry(10, 0.6, 0.335, sprintf("ours (seeds 1-%d)", paper_seeds), 21)
+eval key_entry(11, 2.3, 0.335, "theirs", 22)
+if (any_running > 0) { eval key_entry_point(12, 3.5, 0.335, "theirs, a run in progress so far", 23) }
+set title offset 0,-0.2
 do for [p = 1:words(pairs)] {
   pair = word(pairs, p)
   files = theirs(pair)
   stored = words(files)
   running = in_progress(pair)
+  frame_top = header + ((p - 1) / columns) * (above + height + below) + above
+  x0 = left + ((p - 1) % columns) * (width + gap_x)
   set title sprintf("%s\ntheirs: %d run%s stored%s", short_name(config_of(pair)), stored, stored == 1 ? "" : "s", \
-                    words(running) ? sprintf(", %d in progress", words(running)) : "") noenhanced
-  set ylabel ((p - 1) % columns == 0 ? "training reward" : "")
+                    words(running) ? sprintf(", %d in progress", words(running)) : "")
+  if ((p - 1) % columns == 0) {
+    set label 4 "training reward" at screen at_x(0.12), at_y(frame_top + height / 2) center rotate by 90
+  } else {
+    unset label 4
+  }
+  eval panel(x0, frame_top, width, height)
+  # The range of every curve of the panel.
+  eval y_reset
+  do for [k = 1:paper_seeds] { eval y_add(ours(pair, k), 'column("reward")') }
+  do for [i = 1:words(files)] { eval y_add(word(files, i), 'column("reward")') }
+  do for [i = 1:words(running)] {
+    undefine STATS_*
+    stats [*:*][*:*] progress_rows(word(running, i)) using 2 nooutput
+    eval y_take
+  }
+  eval y_linear(5)
   # (gnuplot evaluates an empty `for` once: the clauses of theirs are added only when there is one)
-  command = 'plot for [k = 1:paper_seeds] ours(pair, k) using (million_steps(0)):"reward" with lines lw 1 lc rgb "#1f77b4" title (k == 1 ? "ours" : "")'
+  command = 'plot for [k = 1:paper_seeds] ours(pair, k) using (million_steps(0)):"reward" with lines ls 21 notitle'
   if (words(files) > 0) {
-    command = command . ', for [i = 1:words(files)] word(files, i) using (million_steps(0)):"reward" with lines lw 2.2 dt 2 lc rgb "#d62728" title (i == 1 ? "theirs" : "")'
+    command = command . ', for [i = 1:words(files)] word(files, i) using (million_steps(0)):"reward" with lines ls 22 notitle'
   }
   if (words(running) > 0) {
-    command = command . ', for [i = 1:words(running)] progress_rows(word(running, i)) using ($1 / 1e6):2 with lines lw 2.2 dt 3 lc rgb "#ff9896" title (i == 1 ? "theirs, so far" : "")'
+    command = command . ', for [i = 1:words(running)] progress_rows(word(running, i)) using ($1 / 1e6):2 with linespoints ls 23 notitle'
   }
   eval command
+  unset label 1
+  eval unset_entry(10); eval unset_entry(11); eval unset_entry(12)
 }
 unset multiplot

@@ -1,38 +1,70 @@
 # Figure "n" (paper appendix Fig. 5): MicaRL with n = 10, 20, 50 new units per iteration, at each
 # environment's best eta: its training reward (top) and its loss, the Bellman residual of the last
 # epoch (bottom, the quantity the paper's appendix discusses); mean over five seeds, shaded +-1 std
-# (or, with band="ci", the t interval of the mean: common.gp). Where two curves coincide (all n at
-# -200 on MountainCar) the wider line is drawn first: n = 10 widest, then 20, then 50 on top.
+# (or, with band="ci", the t interval of the mean: common.gp). One key for all the panels at the
+# top; a curve not drawn from all the seeds is listed at the figure's foot. Where
+# curves coincide (all n at -200 on MountainCar) each stays visible: the first n of figure_n is
+# drawn widest and first, each next one narrower over it, every second one dashed.
 load "figures/common.gp"
-eval terminal("n", 1800, 840, 10)
-set multiplot layout 2,words(envs) title "mean over seeds; ".band_words.log_band_words scale 1,0.97
-width(n) = n eq "10" ? 4.5 : n eq "20" ? 2.8 : 1.5
+config(k, i) = "micarl-".word(envs, k)."-n".word(figure_n, i)."-eta".word(best_eta, k)
+# The curves not drawn from all the seeds, listed at the figure's foot (common.gp).
+do for [k = 1:words(envs)] { do for [i = 1:words(figure_n)] {
+  notes = notes.note(short_env(word(envs, k))." n = ".word(figure_n, i), config(k, i))
+} }
+fig_w = 1800; fig_h = 1336 + int(note_lines(0) * note_line * fig_w / pdf_width)
+eval terminal("n", fig_w, fig_h, png_points(fig_w))
+# Inches: the frames' left edge, the gaps between frames, the right margin, the first frame's
+# top, a frame's height (its width fills the rest).
+left = 0.58; gap_x = 0.5; right = 0.2; top = 1.0; height = 1.45; gap_y = 0.56
+columns = words(envs)
+width = (pdf_width - left - right - (columns - 1) * gap_x) / columns
+nn = words(figure_n)
+width_of(i) = nn > 1 ? 3.2 - 2.2 * (i - 1) / (nn - 1.0) : 2
+dash_of(i) = i % 2 == 0 ? 2 : 1
+etas = ""
+do for [k = 1:words(envs)] { etas = etas.(k > 1 ? ", " : "").short_env(word(envs, k))." ".word(best_eta, k) }
+set multiplot title "mean over seeds; ".band_words.log_band_words."\nMicaRL at each environment's best eta: ".etas. \
+                    "\nreward: its training reward; loss: its Bellman residual of the last epoch"
+unset key
+unset xlabel
+unset ylabel
+set label 1 "environment steps (millions)" at screen at_x(left + (pdf_width - left - right) / 2), at_y(top + 2 * height + gap_y + 0.3) center
+eval foot_notes(top + 2 * height + gap_y + 0.42)
 do for [row = 1:2] {
 do for [k = 1:words(envs)] {
   env = word(envs, k)
-  eta = "eta".word(best_eta, k)
-  set title env." (eta = ".word(best_eta, k).") - ".(row == 1 ? "reward" : "loss")
-  set ylabel row == 1 ? "return" : "loss (log scale)"
-  # No seed of any n stored: a fixed range, so that the empty panel still draws (its keys say "not run").
-  stored = 0
-  do for [n in figure_n] { stored = stored + seeds_of("micarl-".env."-n".n."-".eta) }
-  if (row == 1) {
-    unset logscale y
-    if (stored == 0) { set yrange [0:1] } else { set yrange [*:*] }
-    plot for [n in figure_n] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) \
-           with filledcurves lc rgb value("color_n".n) notitle, \
-         for [n in figure_n] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(mid(micarl_reward)) \
-           with lines lw width(n) lc rgb value("color_n".n) title "n = ".n.seeds_note("micarl-".env."-n".n."-".eta), \
-         for [n in figure_n] NaN with lines lw 2 lc rgb value("color_n".n) title not_run("micarl-".env."-n".n."-".eta, "n = ".n)
+  set title short_env(env).": ".(row == 1 ? "reward" : "loss")
+  if (k == 1) {
+    set label 4 (row == 1 ? "return" : "loss (log scale)") at screen at_x(0.12), at_y(top + (row - 1) * (height + gap_y) + height / 2) center rotate by 90
   } else {
-    set logscale y
-    if (stored == 0) { set yrange [0.1:1] } else { set yrange [*:*] }
-    plot for [n in figure_n] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(lo_log("loss")):(hi("loss")) \
-           with filledcurves lc rgb value("color_n".n) notitle, \
-         for [n in figure_n] mean("micarl-".env."-n".n."-".eta) using (million_steps(0)):(mid("loss")) \
-           with lines lw width(n) lc rgb value("color_n".n) title "n = ".n.seeds_note("micarl-".env."-n".n."-".eta), \
-         for [n in figure_n] NaN with lines lw 2 lc rgb value("color_n".n) title not_run("micarl-".env."-n".n."-".eta, "n = ".n)
+    unset label 4
   }
+  eval panel(left + (k - 1) * (width + gap_x), top + (row - 1) * (height + gap_y), width, height)
+  # The range of the stored curves (none stored: a fixed range, so that the empty panel still draws).
+  eval y_reset
+  if (row == 1) {
+    do for [i = 1:nn] {
+      eval y_add(mean(config(k, i)), 'lo_or_mid(micarl_reward)'); eval y_add(mean(config(k, i)), 'hi_or_mid(micarl_reward)')
+    }
+    eval y_linear(5)
+    plot for [i = 1:nn] mean(config(k, i)) using (million_steps(0)):(lo(micarl_reward)):(hi(micarl_reward)) \
+           with filledcurves lc rgb value("color_n".word(figure_n, i)) notitle, \
+         for [i = 1:nn] mean(config(k, i)) using (million_steps(0)):(mid(micarl_reward)) \
+           with lines lw width_of(i) dt dash_of(i) lc rgb value("color_n".word(figure_n, i)) notitle
+  } else {
+    do for [i = 1:nn] {
+      eval y_add(mean(config(k, i)), 'positive(lo_log_or_mid("loss"))'); eval y_add(mean(config(k, i)), 'positive(hi_or_mid("loss"))')
+    }
+    eval y_log(5)
+    plot for [i = 1:nn] mean(config(k, i)) using (million_steps(0)):(lo_log("loss")):(hi("loss")) \
+           with filledcurves lc rgb value("color_n".word(figure_n, i)) notitle, \
+         for [i = 1:nn] mean(config(k, i)) using (million_steps(0)):(mid("loss")) \
+           with lines lw width_of(i) dt dash_of(i) lc rgb value("color_n".word(figure_n, i)) notitle
+  }
+  unset label 1; unset label 99
 }
 }
+eval key_strip(0.565, 0.15)
+set key width 0
+plot for [i = 1:nn] NaN with lines lw width_of(i) dt dash_of(i) lc rgb value("color_n".word(figure_n, i)) title "n = ".word(figure_n, i)
 unset multiplot
