@@ -226,6 +226,7 @@ FINALS_others = $(foreach e,$(filter-out $(zoom_envs),$(ENVS)),micarl-$e-$(BEST_
                   $(foreach a,$(ABLATIONS),$(if $(filter micarl-$e-$(BEST_$e),$(firstword $(subst :, ,$a))),$(subst :,-,$a))) \
                   $(foreach b,$(baselines),$b-$e))
 FINALS_n      = $(N_CONFIGS)
+PAPER_BLOCKS_ENV = FINALS_zoom="$(strip $(FINALS_zoom))" FINALS_others="$(strip $(FINALS_others))" FINALS_n="$(strip $(FINALS_n))"
 runs_of = $(foreach c,$(1),$(foreach s,$(or $(2),$(SEEDS)),$(RESULTS)/runs/$c/seed$s.csv))
 means_of = $(foreach c,$(1),$(RESULTS)/mean/$c.csv)
 
@@ -370,7 +371,16 @@ claims: | $(BUILD)/micarl
 .PHONY: check-report
 check-report: deps
 	@$(MAKE) --no-print-directory $(BUILD)/micarl
-	@$(BUILD)/micarl claims $(CLAIMS_ARGS) --out results/claims.md --check-report REPRODUCE.md
+	@$(BUILD)/micarl claims $(CLAIMS_ARGS) --out results/claims.md --latex paper/generated/claims.tex --check-report REPRODUCE.md
+	@# The rest of what the article quotes: the final values and paper/blocks.sh's blocks, made
+	@# again into $(BUILD)/check-paper and compared with the committed files.
+	@rm -rf $(BUILD)/check-paper && mkdir -p $(BUILD)/check-paper
+	@$(BUILD)/micarl summarize --final $(BUILD)/check-paper/final.csv --seeds-out $(BUILD)/check-paper/final_seeds.csv \
+	  --latex $(BUILD)/check-paper/final.tex --results results --seeds $(SEEDS) > /dev/null
+	@$(PAPER_BLOCKS_ENV) BLOCKS_OUT=$(BUILD)/check-paper/blocks.tex paper/blocks.sh > /dev/null
+	@stale=0; for f in results/final.csv results/final_seeds.csv paper/generated/final.tex paper/generated/blocks.tex; do \
+	  cmp -s $$f $(BUILD)/check-paper/$$(basename $$f) || { echo "$$f: not what the stored results give (run make paper)"; stale=1; }; \
+	done; [ $$stale = 0 ] && echo "results/final*.csv, paper/generated/: current"
 
 # Figures are drawn from what is stored, never a run (seconds): figures/stored_means.sh recomputes
 # a configuration's mean curve from its stored seeds when they changed (a curve with fewer than
@@ -432,7 +442,7 @@ paper: deps
 	$(BUILD)/micarl claims $(CLAIMS_ARGS) --latex paper/generated/claims.tex > /dev/null
 	$(BUILD)/micarl summarize --final results/final.csv --seeds-out results/final_seeds.csv \
 	  --latex paper/generated/final.tex --results results --seeds $(SEEDS)
-	FINALS_zoom="$(strip $(FINALS_zoom))" FINALS_others="$(strip $(FINALS_others))" FINALS_n="$(strip $(FINALS_n))" paper/blocks.sh
+	$(PAPER_BLOCKS_ENV) paper/blocks.sh
 	cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error -quiet article.tex
 	@echo "paper/article.pdf"
 

@@ -24,7 +24,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 claims=paper/generated/claims.tex
-out=paper/generated/blocks.tex
+out=${BLOCKS_OUT:-paper/generated/blocks.tex}  # make check-report writes a copy elsewhere to compare
 tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
 

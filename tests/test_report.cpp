@@ -277,7 +277,21 @@ TEST_CASE("claims --report rewrites the blocks in place; --check-report then say
                                                   report + ": every generated block is current\n");
   CHECK(micarl::testing::read_text(out) == "an old report\n");
 
+  // The article's generated tables (--latex): current once written, named when stale (make paper).
+  const std::string latex = dir + "/claims.tex";
+  REQUIRE(micarl::testing::run_shell(claims + " --latex " + latex + " >/dev/null 2>" + dir + "/err") == 0);  // --out too
+  const std::string with_latex = claims + " --latex " + latex + " --check-report " + report + " >" + dir + "/check 2>" + dir + "/err";
+  CHECK(micarl::testing::run_shell(with_latex) == 0);
+  { std::ofstream(latex, std::ios::app) << "% a line added by hand\n"; }
+  CHECK(micarl::testing::run_shell(with_latex) == 1);
+  CHECK(micarl::testing::read_text(dir + "/check") ==
+        latex + ": the article's generated LaTeX is not what the stored results give (run make paper)\n" +
+        report + ": every generated block is current\n");
+  fs::remove(latex);
+  CHECK(micarl::testing::run_shell(with_latex) == 1);  // missing: stale too
+
   // A malformed marker: exit 2 naming the line, and neither file written.
+  { std::ofstream(out) << "an old report\n"; }
   { std::ofstream(report) << "x\n<!-- end generated -->\n"; }
   CHECK(micarl::testing::run_shell(claims + " --report " + report + " >/dev/null 2>" + dir + "/err") == 2);
   CHECK(micarl::testing::read_text(dir + "/err").find(report + ":2: an end marker without a begin marker") != std::string::npos);

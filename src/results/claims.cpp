@@ -1960,6 +1960,11 @@ int claims_command(int argc, char** argv) {
       std::cout << stale_line(out, "the claims report") << "\n";
       current = false;
     }
+    if (!latex.empty() &&
+        (!std::ifstream(latex) || read_report_file("--latex", latex) != claims_latex(checks, ablations) + report_latex(sources))) {
+      std::cout << stale_line(latex, "the article's generated LaTeX", "make paper") << "\n";
+      current = false;
+    }
     for (const auto& block : stale) std::cout << stale_line(check_path, "the generated block '" + block + "'") << "\n";
     if (stale.empty()) std::cout << check_path << ": every generated block is current\n";
     return current ? 0 : 1;

@@ -725,8 +725,8 @@ std::string read_report_file(const std::string& option, const std::string& path)
   return text.str();
 }
 
-std::string stale_line(const std::string& file, const std::string& subject) {
-  return file + ": " + subject + " is not what the stored results give (run make claims)";
+std::string stale_line(const std::string& file, const std::string& subject, const std::string& remedy) {
+  return file + ": " + subject + " is not what the stored results give (run " + remedy + ")";
 }
 
 }  // namespace micarl

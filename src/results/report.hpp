@@ -74,8 +74,9 @@ std::string render_report(const Report& report, const ReportSources& sources, st
 // The content of FILE; throws std::invalid_argument("OPTION FILE: REASON") when it cannot be read.
 std::string read_report_file(const std::string& option, const std::string& path);
 
-// "FILE: SUBJECT is not what the stored results give (run make claims)", what --check-report
-// prints for a stale block (SUBJECT "the generated block 'KIND ARG...'") or a stale --out file.
-std::string stale_line(const std::string& file, const std::string& subject);
+// "FILE: SUBJECT is not what the stored results give (run REMEDY)", what --check-report prints for
+// a stale block (SUBJECT "the generated block 'KIND ARG...'"), a stale --out file (make claims
+// rewrites both) or a stale --latex file (make paper rewrites it).
+std::string stale_line(const std::string& file, const std::string& subject, const std::string& remedy = "make claims");
 
 }  // namespace micarl
