@@ -52,6 +52,27 @@ ClaimInputs inputs(const std::string& root) {
 
 }  // namespace
 
+TEST_CASE("C6 over environments with different numbers of seeds stored: the verdict says 5-10 seeds, not the last one's") {
+  const std::string root = "build/test_claims_c6_seeds";
+  fs::remove_all(root);
+  // About as good as DQN: CartPole (seeds 1-10) and Acrobot exactly; Pendulum and MountainCar
+  // spread widely around 16% worse, so that each is inconclusive and C6 (3 of 4 needed) is too.
+  write_runs(root, "micarl-CartPole-v1-n10-eta0.1", [](int, int) { return 480.0; }, 1e-3, 0.65, 1e-4, 10);
+  write_runs(root, "dqn-CartPole-v1", [](int, int) { return 480.0; }, 1e-3, 0.65, 1e-4, 10);
+  write_runs(root, "micarl-Acrobot-v1-n50-eta1", [](int, int) { return -80.0; });
+  write_runs(root, "dqn-Acrobot-v1", [](int, int) { return -80.0; });
+  const auto wide = [](int, int seed) { return seed % 2 ? -140.0 : -80.0; };
+  write_runs(root, "micarl-Pendulum-v1-n50-eta0.1", wide);
+  write_runs(root, "dqn-Pendulum-v1", [](int, int) { return -100.0; });
+  write_runs(root, "micarl-MountainCar-v0-n50-eta0.1", wide);
+  write_runs(root, "dqn-MountainCar-v0", [](int, int) { return -100.0; });
+  const auto checks = evaluate_claims(inputs(root));
+  const ClaimCheck& c6 = find(checks, "MicaRL is superior or comparable to DQN on three of the four environments (the paper's curves");
+  CHECK(c6.verdict == "inconclusive at 5 seeds (2 hold, 2 inconclusive)");
+  CHECK(c6.verdict10 == "inconclusive at 5-10 seeds (2 hold, 2 inconclusive)");
+  fs::remove_all(root);
+}
+
 TEST_CASE("claim C1 holds for a curve that reaches 500 and stays, fails for one that drops, and missing runs are 'not run'") {
   const std::string root = "build/test_claims_a";
   fs::remove_all(root);

@@ -465,6 +465,17 @@ std::function<double(const SeedDraw&)> ratio_of_finals(const SeedCurves& a, cons
   return [&a, &b, column](const SeedDraw& d) { return mean_over(a, d[0], final_of(column)) / mean_over(b, d[1], final_of(column)); };
 }
 
+// The seeds the parts rest on, in a verdict's words: "5 seeds", or "5-10 seeds" when the parts'
+// environments have different numbers stored (the ten-seed column, seeds 6-10 for some only).
+std::string seeds_of_parts(const std::vector<std::pair<std::string, std::pair<Criterion, Measurement>>>& parts) {
+  int low = 0, high = 0;
+  for (const auto& part : parts) {
+    const int k = part.second.second.seeds;
+    low = low == 0 ? k : std::min(low, k), high = std::max(high, k);
+  }
+  return low == high ? std::to_string(low) + " seeds" : std::to_string(low) + "-" + std::to_string(high) + " seeds";
+}
+
 // A check combined over environments: holds in at least `needed` of them. Its verdict is
 // "holds" when that many hold, "does not hold" when too few could (holds + inconclusive <
 // needed), "inconclusive" otherwise; not run when any is.
@@ -488,7 +499,7 @@ Measurement count_of(const std::vector<std::pair<std::string, std::pair<Criterio
   m.label = "holds in";
   m.verdict = holds >= needed ? kHolds
               : holds + open < needed ? kFails
-                                      : std::string(kInconclusive) + " at " + std::to_string(m.seeds) + " seeds (" +
+                                      : std::string(kInconclusive) + " at " + seeds_of_parts(parts) + " (" +
                                             std::to_string(holds) + " hold, " + std::to_string(open) + " inconclusive)";
   m.label = "environments where it holds:";
   return m;
@@ -962,7 +973,7 @@ void add_c6(std::vector<Check>& t, const ClaimInputs& in) {
                    all.estimate = holds;
                    all.verdict = holds >= 3 ? kHolds
                                  : holds + open < 3 ? kFails
-                                                    : std::string(kInconclusive) + " at " + std::to_string(all.seeds) + " seeds (" +
+                                                    : std::string(kInconclusive) + " at " + seeds_of_parts(parts) + " (" +
                                                           std::to_string(holds) + " hold, " + std::to_string(open) + " inconclusive)";
                    return all;
                  }});
