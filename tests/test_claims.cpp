@@ -578,8 +578,8 @@ TEST_CASE("summarize --final: a row per stored configuration, a row per run, and
 
 TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   CHECK(latex_text("50% of {a_b} & `--envs 1` is **bold**, x >= 1") ==
-        "50\\% of \\{a\\_b\\} \\& \\texttt{--envs 1} is \\textbf{bold}, x \\textgreater{}= 1");
-  CHECK(latex_text("(--envs 1) and `--envs 1`") == "(-{}-envs 1) and \\texttt{--envs 1}");  // no en dash ligature
+        "50\\% of \\{a\\_b\\} \\& \\texttt{-{}-envs 1} is \\textbf{bold}, x \\textgreater{}= 1");
+  CHECK(latex_text("(--envs 1) and `--envs 1`") == "(-{}-envs 1) and \\texttt{-{}-envs 1}");  // no en dash ligature
   // A path and a list of seeds may break after their slashes and commas; prose's ", " and " / " as typed.
   CHECK(latex_text("results/runs/x/seed{6,7}.csv, a / b") ==
         "results/\\allowbreak{}runs/\\allowbreak{}x/\\allowbreak{}seed\\{6,\\allowbreak{}7\\}.csv, a / b");

@@ -33,8 +33,8 @@ std::string latex_text(const std::string& markdown) {
       // A path or a list of seeds in a narrow cell ("results/runs/.../seed{6,7,8}.csv") may break
       // after a slash or a comma (TeX breaks neither by itself, so a long one ran into the margin).
       case '/': case ',': out += std::string(1, c) + (k + 1 < markdown.size() && markdown[k + 1] != ' ' ? "\\allowbreak{}" : ""); break;
-      // "--envs 1" outside code: two hyphens, not TeX's en dash ligature.
-      case '-': out += !code && k + 1 < markdown.size() && markdown[k + 1] == '-' ? "-{}" : "-"; break;
+      // "--envs 1": two hyphens, not the en dash ligature (which the T1 typewriter font has too).
+      case '-': out += k + 1 < markdown.size() && markdown[k + 1] == '-' ? "-{}" : "-"; break;
       default: out += c;
     }
   }
