@@ -70,7 +70,7 @@ help:
 	@echo "make long-runs    3M steps (300 iterations) with the fan-in the registry's rule picked, 5 seeds (beyond the paper)"
 	@echo "make claims        results/claims.md: a verdict on each claim and ablation from the stored runs; results/final.csv;"
 	@echo "                   and the generated blocks of REPRODUCE.md"
-	@echo "make check-report  exit 1 if results/claims.md or a generated block of REPRODUCE.md is not what the stored runs give"
+	@echo "make check-report  exit 1 if results/claims.md, a generated block of REPRODUCE.md or paper/generated/ is not what the stored runs give"
 	@echo "make provenance    stored runs without a clean provenance file run again; the same bytes get the re-run's"
 	@echo "make settings      a settings record (RESULT.settings, micarl train --print-settings) beside each stored run without one"
 	@echo "make eval-end      stored runs without the eval_end column run again; the same bytes in every old column: replaced"
