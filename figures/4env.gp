@@ -1,7 +1,8 @@
 # Figure "4env" (paper Fig. 4): per environment (rows), reward, loss, normalised entropy and KL
 # between successive policies (columns); entropy and KL for MicaRL and A2C only (DQN has no policy
 # iteration). One key for all the panels at the top; a curve not drawn from all the seeds is listed
-# at the figure's foot.
+# at the figure's foot. The x tick labels at the right end of a row's first three panels are left
+# out (common.gp's xtics_open_right): the next panel's lowest y tick label stands beside them.
 # Reward: MicaRL's training reward, the baselines' evaluation reward. Loss: each algorithm's own
 # residual (MicaRL: Bellman residual of its delta targets; DQN: TD error; A2C: critic error).
 # KL: sum over actions of pi_new (log pi_new - log pi_old), no smoothing constant.
@@ -25,7 +26,7 @@ left = 0.5; gap_x = 0.5; right = 0.12; top = 1.0; height = 1.3; gap_y = 0.56
 columns = 4
 width = (pdf_width - left - right - (columns - 1) * gap_x) / columns
 set multiplot title "mean over seeds; ".band_words.log_band_words."\nreward: MicaRL's training reward, the baselines' evaluation reward; entropy: normalised\n" . \
-                   "KL: KL(new || old); the baselines' loss, entropy and KL: their last update of each row"
+                   "KL: KL(new ‖ old); the baselines' loss, entropy and KL: their last update of each row"
 unset key
 unset xlabel
 bottom = top + words(envs) * height + (words(envs) - 1) * gap_y
@@ -45,6 +46,7 @@ do for [k = 1:words(envs)] {
   a2c_kl = last_or_mean(a2c, "kl")
   row_top = top + (k - 1) * (height + gap_y)
   # Reward.
+  eval xtics_open_right
   set title short_env(env).": reward"
   eval panel(left, row_top, width, height)
   eval y_reset
@@ -85,6 +87,7 @@ do for [k = 1:words(envs)] {
        mean(m) using (million_steps(0)):(mid("entropy")) with lines ls 1 notitle, \
        mean(a2c) using (million_steps(0)):(mid(a2c_entropy)) with lines ls 3 notitle
   # KL (log scale).
+  eval xtics_all
   set title short_env(env).": KL".mean_note("A2C", a2c_kl)
   eval panel(left + 3 * (width + gap_x), row_top, width, height)
   eval y_reset

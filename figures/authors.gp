@@ -5,8 +5,10 @@
 # theirs: every run of theirs stored there and, lighter, each run in progress as far as it has
 # come (a run that keeps no progress file, not at all; the authors-runs table of REPRODUCE.md
 # says how far each is). One key for all the panels at the top. Where the curves coincide
-# (MountainCar's -200) each stays visible: ours thin and drawn first, theirs dashed over them, a
-# run in progress dotted and marked with a circle every 5 rows, drawn last.
+# (MountainCar's -200, the plateaus after the rise) each stays visible: ours thin, solid and drawn
+# first; theirs wider, dashed and drawn over them, each run of theirs with a filled triangle every
+# few rows; a run in progress dotted, with an open circle every few rows, drawn last. The markers
+# of a panel's runs of theirs (stored and in progress) stand at rows of their own (no two at one row).
 load "figures/common.gp"
 band_suffix = ""  # (no band here)
 pairs = authors_figure
@@ -36,9 +38,14 @@ in_progress(pair) = system("grep -l '^steps = ' results/".suffix_of(pair)."*.pro
 progress_rows(file) = "< awk -F' = ' '$1 == \"steps\" { n = split($2, s, \" \") } $1 == \"reward\" { split($2, r, \" \") } " . \
                       "END { print \"steps,reward\"; for (i = 1; i <= n; ++i) print s[i] \",\" r[i] }' ".file
 # The three kinds of curve.
-set style line 21 lw 1 lc rgb "#1f77b4"
-set style line 22 lw 2.2 dt 2 lc rgb "#d62728"
-set style line 23 lw 2.2 dt 3 lc rgb "#ff9896" pt 6 ps 0.6 pointinterval 5
+set style line 21 lw 0.8 lc rgb "#1f77b4"
+set style line 22 lw 1.6 dt 2 lc rgb "#d62728" pt 9 ps 0.6
+set style line 23 lw 1.6 dt 3 lc rgb "#f08a8a" pt 6 ps 0.7
+# The markers of a panel's `runs` runs of theirs: run j's (stored ones first, then those in
+# progress) every marker_every(runs) rows, from row marker_from(j, runs) on: three rows apart
+# from one run to the next.
+marker_every(runs) = runs > 2 ? 3 * runs : 6
+marker_from(j, runs) = int((j - 0.5) * marker_every(runs) / runs)
 any_running = 0
 do for [p = 1:words(pairs)] { any_running = any_running + words(in_progress(word(pairs, p))) }
 set multiplot title sprintf("each seed's training reward: ours (seeds 1-%d) against the authors' code run here (their seeds)", paper_seeds)
@@ -48,7 +55,7 @@ unset ylabel
 set label 1 "environment steps (millions)" at screen at_x(left + (pdf_width - left - right) / 2), at_y(figure_in - 0.12) center
 # The key, a line under the header, drawn with the first panel: an entry at each of three places.
 eval key_entry(10, 0.6, 0.335, sprintf("ours (seeds 1-%d)", paper_seeds), 21)
-eval key_entry(11, 2.3, 0.335, "theirs", 22)
+eval key_entry_point(11, 2.3, 0.335, "theirs", 22)
 if (any_running > 0) { eval key_entry_point(12, 3.5, 0.335, "theirs, a run in progress so far", 23) }
 set title offset 0,-0.2
 do for [p = 1:words(pairs)] {
@@ -77,12 +84,15 @@ do for [p = 1:words(pairs)] {
   }
   eval y_linear(5)
   # (gnuplot evaluates an empty `for` once: the clauses of theirs are added only when there is one)
+  runs = stored + words(running)
   command = 'plot for [k = 1:paper_seeds] ours(pair, k) using (million_steps(0)):"reward" with lines ls 21 notitle'
   if (words(files) > 0) {
     command = command . ', for [i = 1:words(files)] word(files, i) using (million_steps(0)):"reward" with lines ls 22 notitle'
+    command = command . ', for [i = 1:words(files)] word(files, i) every marker_every(runs)::marker_from(i, runs) using (million_steps(0)):"reward" with points ls 22 notitle'
   }
   if (words(running) > 0) {
-    command = command . ', for [i = 1:words(running)] progress_rows(word(running, i)) using ($1 / 1e6):2 with linespoints ls 23 notitle'
+    command = command . ', for [i = 1:words(running)] progress_rows(word(running, i)) using ($1 / 1e6):2 with lines ls 23 notitle'
+    command = command . ', for [i = 1:words(running)] progress_rows(word(running, i)) every marker_every(runs)::marker_from(stored + i, runs) using ($1 / 1e6):2 with points ls 23 lw 1.3 notitle'
   }
   eval command
   unset label 1

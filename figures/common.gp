@@ -4,14 +4,24 @@
 # paper_seeds (how many seeds a mean rests on when all are stored) come from the experiment
 # registry, configs/experiments.mk, through the Makefile (GNUPLOT_VARS).
 set datafile separator ","
+# The figures' texts are UTF-8 (±, ‖, η): the cairo terminals draw them as such.
+set encoding utf8
 set datafile columnheaders
 set grid lc rgb "#dddddd"
 # Keys outside the plot areas, so that no key hides a curve: one key for the whole figure in a
 # line of its own under the header (key_strip, key_entry below), or a key above each panel.
 set key outside top center horizontal Left reverse samplen 2 nobox
 set xlabel "environment steps (millions)"
-set xrange [0:1]
-set xtics 0.5
+# The steps plotted, in millions (x_low, x_high: for a figure that needs them, e.g. in a `stats`),
+# a labelled tick every x_step.
+x_low = 0; x_high = 1; x_step = 0.5
+set xrange [x_low:x_high]
+set xtics x_step
+# A panel with another at its right, whose lowest y tick label stands just right of this one's last
+# x tick label ("1 1e-10"): `eval xtics_open_right` keeps the tick at x_high but not its label (the
+# panel at the row's right end, and the figure's x label, give the scale); `eval xtics_all` brings it back.
+xtics_open_right = "set xtics x_low, x_step, x_high - x_step / 2; set xtics add ('' x_high)"
+xtics_all = "set xtics x_step"
 set mxtics 2
 set format y "%g"
 # A panel's title just above its frame (gnuplot's default leaves a line's height between them).
@@ -59,7 +69,7 @@ baseline_reward = "eval_reward"
 if (!exists("band")) band = "std"
 if (band ne "std" && band ne "ci") print "band must be std or ci, not ".band; exit status 2
 band_suffix = band eq "ci" ? "-ci" : ""
-band_words = band eq "ci" ? "shaded: 95% t interval of the mean" : "shaded: +-1 std over seeds"
+band_words = band eq "ci" ? "shaded: 95% t interval of the mean" : "shaded: ±1 std over seeds"
 # fmt = "png" (the default) or "pdf": `eval terminal(NAME, WIDTH, HEIGHT, POINTS)` sets the
 # terminal and figures/NAME.png (WIDTH x HEIGHT pixels, a POINTS-point font) or figures/NAME.pdf
 # (vector, the same proportions, as wide as the article's text, pdf_width inches, so that it is
@@ -106,7 +116,8 @@ unset_entry(tag) = sprintf("unset arrow %d; unset label %d; unset label %d", tag
 # a curve at an extreme of the data (CartPole's 500, MountainCar's -200) stays off the frame:
 # `eval y_reset`, then per curve `eval y_add(FILE, 'EXPR')` (EXPR: an expression of the file's
 # columns, as in a plot's `using`; a file not there adds nothing), then `eval y_linear(N)` (a step
-# of 1, 2 or 5 times a power of ten, at most N of them over the data; the range 5% wider each side)
+# of 1, 2 or 5 times a power of ten, at most N of them over the data; the range wider each side by
+# y_pad_frac of the data's range: 5%, unless the figure sets it)
 # or `eval y_log(N)` (log scale, ticks every k decades, at most N of them; labels 1eK). No data:
 # [0:1] (linear) or [0.1:1] (log), so that an empty panel still draws.
 # (y_reset also leaves a linear y axis with a positive range: stats warns on a range that a log
@@ -117,7 +128,8 @@ y_add(file, expr) = sprintf("undefine STATS_*; if (system(\"test -f '%s' && echo
 y_take = "if (exists('STATS_min')) { y_low = y_low < STATS_min ? y_low : STATS_min; y_high = y_high > STATS_max ? y_high : STATS_max }"
 nice_step(span, n) = (step_r = span / n, step_p = 10.0 ** floor(log10(step_r)), step_m = step_r / step_p, \
                       (step_m <= 1.001 ? 1 : step_m <= 2.001 ? 2 : step_m <= 5.001 ? 5 : 10) * step_p)
-y_pad(dummy) = y_high > y_low ? 0.05 * (y_high - y_low) : (y_low != 0 ? 0.05 * abs(y_low) : 1)
+y_pad_frac = 0.05
+y_pad(dummy) = y_high > y_low ? y_pad_frac * (y_high - y_low) : (y_low != 0 ? y_pad_frac * abs(y_low) : 1)
 y_linear(n) = sprintf("unset logscale y; set format y '%%g'; if (y_low == y_low) { set yrange [y_low - y_pad(0):y_high + y_pad(0)]; set ytics nice_step(y_high - y_low + 2 * y_pad(0), %d) } else { set yrange [0:1]; set ytics 0.5 }", n)
 y_log(n) = sprintf("set logscale y; set format y '1e%%T'; if (y_low == y_low && y_low > 0) { log_lo = floor(log10(y_low)); log_hi = ceil(log10(y_high)); log_hi = log_hi > log_lo ? log_hi : log_lo + 1; log_k = ceil((log_hi - log_lo) / %d.0); log_lo = log_k * floor(log_lo / (1.0 * log_k)); log_hi = log_lo + log_k * ceil((log_hi - log_lo) / (1.0 * log_k)); set yrange [10.0 ** log_lo:10.0 ** log_hi]; set ytics 10.0 ** log_k } else { set yrange [0.1:1]; set ytics 10 }", n)
 # Positive values only, for a log axis's range (a log axis has no zero).

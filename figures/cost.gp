@@ -27,7 +27,7 @@ do for [e = 1:words(envs)] {
 # Two columns of panels. Inches: the frames' left edge, the gap between the columns, the right
 # margin; the room above a frame for its title, and for each line of its key; a frame's height, the
 # room below it (its tick labels), the first title's top.
-left = 0.62; gap_x = 0.5; right = 0.2; title_room = 0.22; key_line = 0.15; height = 1.95; below = 0.3; first = 0.3
+left = 0.62; gap_x = 0.78; right = 0.2; title_room = 0.22; key_line = 0.15; height = 1.95; below = 0.3; first = 0.3
 columns = 2
 width = (pdf_width - left - right - (columns - 1) * gap_x) / columns
 rows = (words(envs) + columns - 1) / columns

@@ -10,6 +10,10 @@
 # narrow interval shows as two bars sticking out of the square's sides).
 load "figures/common.gp"
 band_suffix = ""  # (no band here)
+# Each panel's y range 8% of its data's range wider each side (common.gp's y_pad_frac), so that no
+# point or bar touches the frame (MountainCar's -200, Pendulum's -140), and up to 6 ticks rather
+# than 5, so that a panel whose points gather at one end (Pendulum's) has a tick near them.
+y_pad_frac = 0.08
 fig_w = 1600; fig_h = 1165
 eval terminal("final", fig_w, fig_h, png_points(fig_w))
 # Two columns of panels. Inches: the frames' left edge, the gap between the columns, the right
@@ -59,7 +63,7 @@ do for [e = 1:panels] {
     eval y_add(final, 'only(config(k, env, best), reward_of(k)."_iqm_ci_low")')
     eval y_add(final, 'only(config(k, env, best), reward_of(k)."_iqm_ci_high")')
   }
-  eval y_linear(5)
+  eval y_linear(6)
   plot for [k = 1:3] seeds_file using (at(k, config(k, env, best))):(only(config(k, env, best), reward_of(k))) \
          with points pt 7 ps 0.55 lc rgb color_of(k), \
        for [k = 1:3] final using (strcol("config") eq config(k, env, best) ? k + 0.22 : NaN): \

@@ -41,7 +41,7 @@ rows = words(envs)
 # The grid's cells stored (seed 1), for the "-" of the others.
 stored_cells = " ".system(sprintf("awk -F, -v ORS=' ' 'NR > 1 && $2 == %d && $1 ~ /^sweep\\// { print $1 }' %s 2>/dev/null", grid_seed, seeds_file))." "
 stored(cell) = strstrt(stored_cells, " ".cell." ") > 0
-set label 3 "eta" at screen at_x(left + (columns * width + (columns - 1) * gap_x) / 2), at_y(top + rows * height + (rows - 1) * gap_y + 0.3) center
+set label 3 "η" at screen at_x(left + (columns * width + (columns - 1) * gap_x) / 2), at_y(top + rows * height + (rows - 1) * gap_y + 0.3) center
 do for [e = 1:rows] {
   env = word(envs, e)
   row_top = top + (e - 1) * (height + gap_y)

@@ -21,7 +21,7 @@ width = (pdf_width - left - right - (columns - 1) * gap_x) / columns
 etas = ""
 do for [e = 1:words(envs)] { etas = etas.(e > 1 ? ", " : "").short_env(word(envs, e))." ".word(best_eta, e) }
 set multiplot title sprintf("each seed's return (seeds 1-%d): MicaRL's training reward, DQN's and A2C's evaluation reward\n", seeds). \
-                    "MicaRL at each environment's best eta: ".etas
+                    "MicaRL at each environment's best η: ".etas
 run(config, k) = "results/runs/".config."/seed".k.".csv"
 # Seed 1 widest, each next one narrower; markers every `marker_every` rows, seed k's from row
 # (k - 1/2) marker_every / seeds on.
@@ -62,6 +62,8 @@ do for [e = 1:words(envs)] {
     }
     set format y (c == 1 ? "%g" : "")
     eval panel(left + (c - 1) * (width + gap_x), top + (e - 1) * (height + gap_y), width, height)
+    # (no x tick label at the right end where the next panel's "0" would stand beside it: common.gp)
+    if (c < columns) { eval xtics_open_right } else { eval xtics_all }
     plot for [k = 1:seeds] run(config, k) using (million_steps(0)):(column(reward)) with lines ls 30 + k notitle, \
          for [k = 1:seeds] run(config, k) every marker_every::marker_from(k) using (million_steps(0)):(column(reward)) \
            with points ls 30 + k lw 1 notitle
