@@ -303,18 +303,20 @@ LONG_CONFIGS := $(foreach a,$(LONG_PAIRS),$(subst :,-,$a))
 long-runs:
 	$(call planned,make long-runs,$(call runs_of,$(LONG_CONFIGS)))
 
-# The sweep (Sec. 4): results/runs/sweep/micarl-ENV-nN-etaX-EE/seed1.csv over the registry's axes.
+# The sweep (Sec. 4): results/runs/sweep/micarl-ENV-nN-etaX-EE/seedK.csv over the registry's axes,
+# K its sweep_seed.
 # Each cell's settings and its twin (the paper's run of the same n and eta, below) are looked up
 # by its name, SWEEP_ARGS_NAME and SWEEP_TWIN_NAME, written here as the grid is enumerated.
 SWEEP_N   := $(sweep_n)
 SWEEP_ETA := $(sweep_eta)
 SWEEP_E   := $(sweep_e)
+SWEEP_SEED := $(sweep_seed)
 sweep_cell = sweep/micarl-$(1)-n$(2)-eta$(3)-E$(4)
 $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
   $(eval SWEEP_ARGS_$(call sweep_cell,$e,$n,$x,$E) := --env $e --n $n --eta $x --epochs $E)\
   $(eval SWEEP_TWIN_$(call sweep_cell,$e,$n,$x,$E) := micarl-$e-n$n-eta$x)))))
 SWEEP_RUNS = $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
-               $(RESULTS)/runs/$(call sweep_cell,$e,$n,$x,$E)/seed1.csv))))
+               $(RESULTS)/runs/$(call sweep_cell,$e,$n,$x,$E)/seed$(SWEEP_SEED).csv))))
 sweep:
 	$(call planned,make sweep,$(SWEEP_RUNS))
 
@@ -323,7 +325,7 @@ sweep:
 run_name   = $(patsubst $(RESULTS)/runs/%/,%,$(dir $(1)))
 train_args = $(strip $(if $(filter sweep/%,$(call run_name,$(1))),--config $(CONFIG_DIR)/sweep.ini $(SWEEP_ARGS_$(call run_name,$(1))),\
   --config $(CONFIG_DIR)/$(call run_name,$(1)).ini) --seed $(patsubst seed%.csv,%,$(notdir $(1))))
-# A grid run's twin: the paper's run of the same n and eta, seed 1. Where both commands have the
+# A grid run's twin: the paper's run of the same n and eta, the same seed. Where both commands have the
 # same effective settings (E = 64 at the paper's eta), scripts/copy-same-run copies the stored twin
 # instead of training it again.
 sweep_twin = $(RESULTS)/runs/$(SWEEP_TWIN_$(call run_name,$(1)))/$(notdir $(1))
@@ -402,7 +404,7 @@ GNUPLOT_VARS = envs='$(ENVS)'; bests='$(foreach e,$(ENVS),$(BEST_$e))'; best_n='
   best_eta='$(foreach e,$(ENVS),$(best_eta.$e))'; figure_n='$(figure_n)'; zoom_envs='$(zoom_envs)'; \
   zoom_bests='$(foreach e,$(zoom_envs),$(BEST_$e))'; zoom_ylow='$(foreach e,$(zoom_envs),$(word 1,$(zoom_y.$e)))'; \
   zoom_yhigh='$(foreach e,$(zoom_envs),$(word 2,$(zoom_y.$e)))'; band='$(BAND)'; seeds=$(FIGURE_SEEDS); \
-  paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; \
+  paper_seeds=$(words $(SEEDS)); sweep_n='$(SWEEP_N)'; sweep_eta='$(SWEEP_ETA)'; sweep_e='$(SWEEP_E)'; paper_e='$(paper_e)'; grid_seed=$(SWEEP_SEED); \
   fan_pairs='$(fan_in_ablations)'; long_pairs='$(LONG_PAIRS)'; authors_figure='$(authors_figure)'
 # Prints the trainer's path after building it (quietly): only called when a mean must be recomputed.
 MAKE_BINARY := $(MAKE) --no-print-directory -s $(MICARL) >&2 && echo $(MICARL)
@@ -491,7 +493,7 @@ print-train-args:
 # what `micarl claims` reads from the same file); compared: the pairs the claims' ablations compare.
 .PHONY: print-registry
 print-registry:
-	@$(foreach v,ENVS SEEDS MORE_SEEDS FIGURE_SEEDS SWEEP_N SWEEP_ETA SWEEP_E $(ENVS:%=BEST_%) MAIN_CONFIGS N_CONFIGS,echo '$v = $($v)';)
+	@$(foreach v,ENVS SEEDS MORE_SEEDS FIGURE_SEEDS SWEEP_N SWEEP_ETA SWEEP_E SWEEP_SEED $(ENVS:%=BEST_%) MAIN_CONFIGS N_CONFIGS,echo '$v = $($v)';)
 	@echo 'compared = $(ABLATIONS) $(PRECISION_CONFIGS:%=%:bf16) $(fan_in_ablations)'
 
 # ---------------------------------------------------------------------------------------------

@@ -45,6 +45,8 @@ zoom_y.Pendulum-v1 = -600 -100
 sweep_n = 10 20 50
 sweep_eta = 0.01 0.1 0.5 1 5
 sweep_e = 64 128
+# The one seed each cell of the grid is run with (results/runs/sweep/CELL/seedK.csv).
+sweep_seed = 1
 # The E the paper's own configurations use: a grid cell at it is the paper's run when n and eta are.
 paper_e = 64
 

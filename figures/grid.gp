@@ -1,19 +1,20 @@
-# Figure "grid" (not in the paper): the grid of Sec. 4, seed 1 of every setting. Per environment
+# Figure "grid" (not in the paper): the grid of Sec. 4, one seed (the registry's sweep_seed) of every setting. Per environment
 # (rows) a heatmap of MicaRL's final return (its training reward, mean of the last 10 rows) over
 # n (vertical) and eta (horizontal), E = 64 (left) and E = 128 (right) on one colour scale per
 # environment (its bar at the right of the row, from a round number below the row's lowest cell to
 # one above its highest), each cell labelled with its value; the paper's setting framed. Reads
-# results/final_seeds.csv (`micarl summarize --final`), its rows of seed 1 only: a cell of the
+# results/final_seeds.csv (`micarl summarize --final`), its rows of grid_seed only: a cell of the
 # grid that is also a configuration of more seeds (the authors' pairs) has a row per seed there,
-# and the grid's value is its own run, seed 1. The grid's axes (sweep_n, sweep_eta, sweep_e), the
+# and the grid's value is its own run, seed grid_seed. The grid's axes (sweep_n, sweep_eta, sweep_e), the
 # paper's E (paper_e) and each environment's best n and eta come from the registry. A cell not
 # stored is left white and says "-".
 load "figures/common.gp"
 band_suffix = ""  # (no band here)
 fig_w = 1400; fig_h = 1771
 eval terminal("grid", fig_w, fig_h, png_points(fig_w))
-# The grid's runs are seed 1 (the Makefile's sweep stores results/runs/sweep/CELL/seed1.csv).
-grid_seed = 1
+# The grid's one seed per cell, the registry's sweep_seed (the Makefile passes it as grid_seed;
+# the sweep stores results/runs/sweep/CELL/seedK.csv).
+if (!exists("grid_seed")) print "figures/grid.gp: grid_seed not given (make figure-grid passes the registry's sweep_seed)"; exit status 2
 # Inches: the frames' left edge, the gap between the E panels, the colour bar's gap, width and
 # room for its labels (right of the last panel); the first frame's top, a frame's height, the
 # gap between rows.
@@ -24,7 +25,7 @@ unset key
 unset grid
 unset xlabel
 unset ylabel
-set multiplot title "grid of Sec. 4: final return of seed 1 (mean of the last 10 rows)\nframed: the paper's setting; one colour scale per environment"
+set multiplot title sprintf("grid of Sec. 4: final return of seed %d (mean of the last 10 rows)", grid_seed)."\nframed: the paper's setting; one colour scale per environment"
 seeds_file = "results/final_seeds.csv"
 nn = words(sweep_n); ne = words(sweep_eta)
 set xtics () ; do for [j = 1:ne] { set xtics add (word(sweep_eta, j) j) }
@@ -35,17 +36,17 @@ set style fill solid 1.0 noborder
 # A label white on the dark end of the scale, black on the light end.
 text_color(x) = (x - cb_low) < 0.45 * (cb_high - cb_low) ? 0xffffff : 0x000000
 config(env, n, eta, E) = "sweep/micarl-".env."-n".n."-eta".eta."-E".E
-# A row of the grid's cell: its configuration and seed 1.
+# A row of the grid's cell: its configuration and grid_seed.
 is_cell(env, n, eta, E) = strcol("config") eq config(env, n, eta, E) && column("seed") == grid_seed
 rows = words(envs)
-# The grid's cells stored (seed 1), for the "-" of the others.
+# The grid's cells stored (grid_seed), for the "-" of the others.
 stored_cells = " ".system(sprintf("awk -F, -v ORS=' ' 'NR > 1 && $2 == %d && $1 ~ /^sweep\\// { print $1 }' %s 2>/dev/null", grid_seed, seeds_file))." "
 stored(cell) = strstrt(stored_cells, " ".cell." ") > 0
 set label 3 "η" at screen at_x(left + (columns * width + (columns - 1) * gap_x) / 2), at_y(top + rows * height + (rows - 1) * gap_y + 0.3) center
 do for [e = 1:rows] {
   env = word(envs, e)
   row_top = top + (e - 1) * (height + gap_y)
-  # One colour scale per environment: the range of its stored cells (seed 1) at every E, widened to
+  # One colour scale per environment: the range of its stored cells (grid_seed) at every E, widened to
   # round numbers (a step of 1, 2 or 5 times a power of ten) so that the bar covers every cell.
   eval y_reset
   stats [*:*][*:*] seeds_file using (strstrt(strcol("config"), "sweep/micarl-".env."-") == 1 && column("seed") == grid_seed ? column("reward") : NaN) nooutput

@@ -19,7 +19,7 @@
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
 #   \runstatus      REPRODUCE.md's status line: the runs without eval_end, the seeds 6-10 stored
-#   counts: \runsStored \runsAvx \evalEndMissing \gridSettings \gridN \gridEta \gridE
+#   counts: \runsStored \runsAvx \evalEndMissing \gridSettings \gridN \gridEta \gridE \gridSeed
 #           \mainSeeds \authorsCartPoleSeeds
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -228,6 +228,7 @@ registry() { awk -v key="$1" '{ sub(/#.*/, "") } $1 == key && $2 == "=" { for (i
 echo "\\newcommand{\\gridN}{$(registry sweep_n | list)}"
 echo "\\newcommand{\\gridEta}{$(registry sweep_eta | list)}"
 echo "\\newcommand{\\gridE}{$(registry sweep_e | list)}"
+echo "\\newcommand{\\gridSeed}{$(registry sweep_seed)}"
 echo "\\newcommand{\\mainSeeds}{$(awk -F, 'NR > 1 && $1 !~ /^sweep/ { print $2 }' results/final_seeds.csv | list)}"
 echo "\\newcommand{\\authorsCartPoleSeeds}{$(ls results/anchors/authors-code/ 2>/dev/null | sed -n 's/.*-seed\([0-9]*\)\.csv$/\1/p' | list)}"
 } > "$tmp"

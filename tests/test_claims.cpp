@@ -198,6 +198,16 @@ TEST_CASE("claim C5 over a complete grid: eta against n per environment, and E =
   // Doubled: all 60 differ by 100%, 15 per environment.
   CHECK(find(checks, "E = 64 and E = 128 give similar results").measured.find("60 of the 60 settings differ by more than 10% "
         "(CartPole-v1 15, Acrobot-v1 15, Pendulum-v1 15, MountainCar-v0 15)") != std::string::npos);
+
+  // The grid's seed is the registry's sweep_seed: the same grid stored as seed 2 is read with
+  // sweep_seed = 2, and is missing for sweep_seed = 1.
+  for (const auto& entry : fs::recursive_directory_iterator(root + "/runs/sweep"))
+    if (entry.path().filename() == "seed1.csv") fs::rename(entry.path(), entry.path().parent_path() / "seed2.csv");
+  ClaimInputs second = inputs(root);
+  REQUIRE(second.sweep_seed == 1);  // the registry's
+  CHECK(find(evaluate_claims(second), "E = 64 and E = 128 give similar results").verdict == "not run");
+  second.sweep_seed = 2;
+  CHECK(find(evaluate_claims(second), "E = 64 and E = 128 give similar results").verdict == "does not hold");
   fs::remove_all(root);
 }
 

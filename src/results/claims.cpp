@@ -728,7 +728,7 @@ void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
   // the paper kept), one seed per setting, a setting learning or not.
   t.push_back({"C3", "MountainCar: MicaRL's results for all other settings of n and eta are very similar (learn nothing)",
                "share of the grid's " + std::to_string(in.sweep_n.size() * in.sweep_eta.size()) + " (n, eta) settings at E = " +
-                   std::to_string(in.paper_epochs) + " (seed 1 each) whose final reward <= -199 > 1/2",
+                   std::to_string(in.paper_epochs) + " (seed " + std::to_string(in.sweep_seed) + " each) whose final reward <= -199 > 1/2",
                above(0.5),
                [env](Runs& r) {
                  Measurement m;
@@ -736,7 +736,8 @@ void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
                  for (int n : r.inputs().sweep_n)
                    for (const auto& eta : r.inputs().sweep_eta) {
                      const std::string path =
-                         r.inputs().results_dir + "/runs/" + sweep_config(env, n, eta, r.inputs().paper_epochs) + "/seed1.csv";
+                         r.inputs().results_dir + "/runs/" + sweep_config(env, n, eta, r.inputs().paper_epochs) + "/seed" +
+                         std::to_string(r.inputs().sweep_seed) + ".csv";
                      if (!file_exists(path)) {
                        missing = path;
                        continue;
@@ -825,7 +826,7 @@ Grid load_grid(const ClaimInputs& in) {
     for (int n : in.sweep_n)
       for (const auto& eta : in.sweep_eta)
         for (int e : in.sweep_epochs) {
-          const SeedCurves c = load(in.results_dir, sweep_config(env, n, eta, e), {1});
+          const SeedCurves c = load(in.results_dir, sweep_config(env, n, eta, e), {in.sweep_seed});
           if (!c.complete()) {
             g.missing = c.missing;
             continue;
@@ -1494,6 +1495,7 @@ void apply_registry(ClaimInputs& in, const ExperimentRegistry& registry) {
   in.sweep_eta = registry.words("sweep_eta");
   in.sweep_epochs = registry.numbers("sweep_e");
   in.paper_epochs = std::stoi(registry.word("paper_e"));
+  in.sweep_seed = std::stoi(registry.word("sweep_seed"));
   in.ablations = registry.words("ablations");
   for (const auto& config : registry.words("precision_configs")) in.ablations.push_back(config + ":bf16");
   in.fan_in_pairs = registry.words("fan_in_ablations");
@@ -1756,7 +1758,7 @@ std::string claims_markdown(const std::vector<ClaimCheck>& checks, const std::ve
                             const std::string& coverage) {
   std::ostringstream md;
   md << "# Verdicts on the paper's claims\n\n"
-     << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (the sweep: seed 1). \"final\" is "
+     << "Computed by `build/micarl claims` from the runs stored under `results/runs/` (the sweep: one seed per cell, the registry's sweep_seed). \"final\" is "
         "a seed's mean over its last 10 rows (the last 100 000 steps); estimates are over seeds. Each estimate comes with "
         "a 95% interval over seeds, named in its row: a mean of per-seed values has the Student-t interval, a difference "
         "of two configurations' means Welch's, a share of seeds (an outcome with two modes: a seed learns or it does "

@@ -60,13 +60,14 @@ struct ClaimInputs {
   std::vector<int> seeds;                       // the paper's seeds
   std::vector<int> later_seeds;                 // the seeds added for the second column of verdicts
   std::vector<int> figure_n;                    // Fig. 5's n (claim C4), at each environment's best eta
-  // The grid of `make sweep` (Sec. 4, claim C5): seed 1 of every n, eta and E (epochs) per
-  // environment, stored as RESULTS/runs/sweep_config(...)/seed1.csv; paper_epochs is the E of the
-  // paper's own configurations, compared with the grid's other E.
+  // The grid of `make sweep` (Sec. 4, claim C5): one seed (sweep_seed) of every n, eta and E
+  // (epochs) per environment, stored as RESULTS/runs/sweep_config(...)/seedK.csv; paper_epochs is
+  // the E of the paper's own configurations, compared with the grid's other E.
   std::vector<int> sweep_n;
   std::vector<std::string> sweep_eta;           // as the registry spells them (the folders' names)
   std::vector<int> sweep_epochs;
   int paper_epochs = 0;
+  int sweep_seed = 0;
   std::vector<std::string> ablations;           // "CONFIG:SUFFIX": CONFIG against CONFIG-SUFFIX
   std::vector<std::string> fan_in_pairs;        // the fan-in comparisons among them (CONFIG:fanM)
   std::string config_dir;                       // the configurations, CONFIG.ini: the registry's folder

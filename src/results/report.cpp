@@ -236,7 +236,7 @@ std::string final_values_block(const Args& args, const ReportSources& s) {
   return md;
 }
 
-// sweep ENV: seed 1's final training reward over the grid, eta by rows, (n, E) by columns.
+// sweep ENV: the grid's seed's (sweep_seed) final training reward, eta by rows, (n, E) by columns.
 std::string sweep_block(const Args& args, const ReportSources& s) {
   if (args.size() != 1) throw std::invalid_argument("sweep takes one environment id (sweep CartPole-v1)");
   const std::string& env = args[0];
@@ -254,7 +254,7 @@ std::string sweep_block(const Args& args, const ReportSources& s) {
     std::vector<std::string> cells = {eta};
     for (int n : in.sweep_n)
       for (int e : in.sweep_epochs) {
-        const std::string path = run_path(s, sweep_config(env, n, eta, e), 1, ".csv");
+        const std::string path = run_path(s, sweep_config(env, n, eta, e), in.sweep_seed, ".csv");
         ++settings;
         if (!stored(path)) {
           cells.push_back(kMissing);
