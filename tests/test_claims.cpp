@@ -590,6 +590,8 @@ TEST_CASE("the LaTeX tables hold the claims report's rows, escaped") {
   CHECK(latex_text("50% of {a_b} & `--envs 1` is **bold**, x >= 1") ==
         "50\\% of \\{a\\_b\\} \\& \\texttt{-{}-envs 1} is \\textbf{bold}, x \\textgreater{}= 1");
   CHECK(latex_text("(--envs 1) and `--envs 1`") == "(-{}-envs 1) and \\texttt{-{}-envs 1}");  // no en dash ligature
+  // A number and its unit stay on one line; other spaces after a number do not.
+  CHECK(latex_text("15.5 min–24.3 min, 2 s, 600 MB, 5 seeds, 3 hold") == "15.5~min–\\allowbreak{}24.3~min, 2~s, 600~MB, 5 seeds, 3 hold");
   // A path and a list of seeds may break after their slashes and commas; prose's ", " and " / " as typed.
   CHECK(latex_text("results/runs/x/seed{6,7}.csv, a / b") ==
         "results/\\allowbreak{}runs/\\allowbreak{}x/\\allowbreak{}seed\\{6,\\allowbreak{}7\\}.csv, a / b");
@@ -636,7 +638,7 @@ TEST_CASE("markdown_table_latex: each table of a report block a longtable, its t
         "\\begin{longtable}{@{}>{\\raggedright\\arraybackslash}p{\\dimexpr 0.250\\linewidth-2\\tabcolsep\\relax}"
         ">{\\raggedright\\arraybackslash}p{\\dimexpr 0.750\\linewidth-2\\tabcolsep\\relax}@{}}\n"
         "\\toprule runs of & total \\\\ \\midrule\\endhead\n"
-        "\\texttt{a\\_b} & 5 s \\\\\n"
+        "\\texttt{a\\_b} & 5~s \\\\\n"
         "\\textbf{all} & 1 ± 2 \\\\\n"
         "\\bottomrule\n\\end{longtable}\n"
         "CPU: X \\& Y.\n"

@@ -1,10 +1,25 @@
 #include "results/latex.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <sstream>
 #include <vector>
 
 namespace micarl {
+
+namespace {
+
+// Whether the word at `at` is a unit of time or size (s, ms, min, h, MB, GB) standing alone.
+bool unit_follows(const std::string& text, size_t at) {
+  for (const char* unit : {"ms", "min", "s", "h", "MB", "GB"}) {
+    const size_t n = std::char_traits<char>::length(unit);
+    if (text.compare(at, n, unit) == 0 && (at + n == text.size() || !std::isalnum(static_cast<unsigned char>(text[at + n]))))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 std::string latex_text(const std::string& markdown) {
   std::string out;
@@ -22,6 +37,11 @@ std::string latex_text(const std::string& markdown) {
       code = !code;
       continue;
     }
+    if (markdown.compare(k, 3, "\xE2\x80\x93") == 0) {  // an en dash ("42.4 min–47.2 min"): a line may break after it
+      out += "\xE2\x80\x93\\allowbreak{}";
+      k += 2;
+      continue;
+    }
     switch (c) {
       case '\\': out += "\\textbackslash{}"; break;
       case '&': case '%': case '$': case '#': case '_': case '{': case '}': out += std::string("\\") + c; break;
@@ -32,6 +52,8 @@ std::string latex_text(const std::string& markdown) {
       case '>': out += "\\textgreater{}"; break;
       // A path or a list of seeds in a narrow cell ("results/runs/.../seed{6,7,8}.csv") may break
       // after a slash or a comma (TeX breaks neither by itself, so a long one ran into the margin).
+      // "15.5 min", "2 s": a number and its unit on one line (a non-breaking space).
+      case ' ': out += k > 0 && std::isdigit(static_cast<unsigned char>(markdown[k - 1])) && unit_follows(markdown, k + 1) ? "~" : " "; break;
       case '/': case ',': out += std::string(1, c) + (k + 1 < markdown.size() && markdown[k + 1] != ' ' ? "\\allowbreak{}" : ""); break;
       // "--envs 1": two hyphens, not the en dash ligature (which the T1 typewriter font has too).
       case '-': out += k + 1 < markdown.size() && markdown[k + 1] == '-' ? "-{}" : "-"; break;
