@@ -57,6 +57,7 @@ TEST_CASE("the package's registry gives the claims every list, as make reads it"
   CHECK(make.find("SWEEP_N = " + joined(in.sweep_n) + "\n") != std::string::npos);
   CHECK(make.find("SWEEP_ETA = " + joined(in.sweep_eta) + "\n") != std::string::npos);
   CHECK(make.find("SWEEP_E = " + joined(in.sweep_epochs) + "\n") != std::string::npos);
+  CHECK(make.find("SWEEP_SEED = " + std::to_string(in.sweep_seed) + "\n") != std::string::npos);
   for (const auto& env : in.envs) CHECK(make.find("BEST_" + env + " = " + in.best.at(env) + "\n") != std::string::npos);
   CHECK(make.find("compared = " + joined(in.ablations) + "\n") != std::string::npos);
   // make runs' configurations (the report's status line counts their seeds 6-10): the same set.

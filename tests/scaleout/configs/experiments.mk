@@ -6,3 +6,4 @@ seeds = 1 2
 sweep_n = 10
 sweep_eta = 0.5
 sweep_e = 8
+sweep_seed = 1
