@@ -15,6 +15,7 @@
 #                    \learnsfrom{ours|theirs}{SETTING} the range of those seeds' first iterations
 #                    above -190 ("41--51", "none"); \inprogress{SETTING} their runs still in progress there;
 #                    \theirended{SETTING} their runs there that have ended and how many learn, in words
+#   \longverdict, \longmeasured, \longfull, \longcount {ENV-nN}{QUESTION}  a longer run's answer (rows L)
 #   \costall, \costnote  the "all" row of the cost table and the line under it
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
@@ -128,6 +129,37 @@ echo '\newcommand{\inprogress}[1]{\ifcsname inprogress:#1\endcsname\csname inpro
 echo '\newcommand{\learnsfrom}[2]{\ifcsname learnsfrom:#1:#2\endcsname\csname learnsfrom:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\learns}[2]{\ifcsname learns:#1:#2\endcsname\csname learns:#1:#2\endcsname\else\textbf{??}\fi}'
 echo '\newcommand{\notrun}[1]{\csname notrun:#1\endcsname}'
+
+# --- The longer runs' answers, as the rows L give them --------------------------------------------
+# \longverdict{ENV-nN}{QUESTION}: the row's verdict without its "(K seeds would decide it ...)"
+# ("inconclusive at 5 seeds", "holds", "holds (provisional: 2 of 5 seeds)"); \longmeasured{ENV-nN}{QUESTION}:
+# its measurement up to the first ";" ("change of loss 0.0856, 95\% t interval [...]"). ENV is the
+# statement's first word (CartPole), N the longer run's n; QUESTION: keeps, fallback, residual, return, learns.
+# \longfull{..}{..}: the 1M-step full cascade's value beside it ("499.8", "2 of 5"; "--" where the row
+# has none); \longcount{..}{learns}: how many seeds learn ("0 of 5 seeds").
+awk '/^\\newcommand\{\\claimtable\}/ { inside = 1; next }
+     inside && /^\\bottomrule/ { inside = 0 }
+     inside && /^L & / {
+       n = split($0, f, / & /)
+       q = f[2] ~ /keeps 500/ ? "keeps" : f[2] ~ /fall back/ ? "fallback" : f[2] ~ /residual falls/ ? "residual" \
+         : f[2] ~ /return improves/ ? "return" : f[2] ~ /learns given/ ? "learns" : ""
+       if (q == "" || !match(f[2], /-n[0-9]+-/)) next
+       split(f[2], w, " ")
+       key = w[1] "-" substr(f[2], RSTART + 1, RLENGTH - 2) ":" q
+       v = f[5]; sub(/^\\textbf\{/, "", v); sub(/\}$/, "", v)
+       sub(/ \([0-9]+ seeds would decide it[^)]*\)/, "", v)
+       m = f[4]; sub(/; .*/, "", m)
+       printf "\\expandafter\\def\\csname longverdict:%s\\endcsname{%s}\n", key, v
+       printf "\\expandafter\\def\\csname longmeasured:%s\\endcsname{%s}\n", key, m
+       full = match(f[4], /the 1M-step full cascade [^;]*/) ? substr(f[4], RSTART + 25, RLENGTH - 25) : "--"
+       printf "\\expandafter\\def\\csname longfull:%s\\endcsname{%s}\n", key, full
+       count = match(f[4], /; [0-9]+ of [0-9]+ seeds/) ? substr(f[4], RSTART + 2, RLENGTH - 2) : "--"
+       printf "\\expandafter\\def\\csname longcount:%s\\endcsname{%s}\n", key, count
+     }' "$claims"
+echo '\newcommand{\longverdict}[2]{\ifcsname longverdict:#1:#2\endcsname\csname longverdict:#1:#2\endcsname\else\textbf{??}\fi}'
+echo '\newcommand{\longfull}[2]{\ifcsname longfull:#1:#2\endcsname\csname longfull:#1:#2\endcsname\else\textbf{??}\fi}'
+echo '\newcommand{\longcount}[2]{\ifcsname longcount:#1:#2\endcsname\csname longcount:#1:#2\endcsname\else\textbf{??}\fi}'
+echo '\newcommand{\longmeasured}[2]{\ifcsname longmeasured:#1:#2\endcsname\csname longmeasured:#1:#2\endcsname\else\textbf{??}\fi}'
 
 # --- Final values: NAME and its configurations ---------------------------------------------------
 # The tables and their configurations come from the registry through make paper (the Makefile's

@@ -879,6 +879,59 @@ TEST_CASE("paper/blocks.sh: the article's sentences on their MountainCar n = 50 
   fs::remove_all(paper);
 }
 
+// paper/blocks.sh reads the article's sentences on the longer runs (\longverdict, \longmeasured,
+// \longfull, \longcount) out of the rows L as claims_latex writes them, so that a change of a row's
+// wording cannot silently turn them into "??" or a wrong count.
+TEST_CASE("paper/blocks.sh: the article's sentences on the longer runs, from the rows L as rendered") {
+  const std::string root = "build/test_blocks_long_results", paper = "build/test_blocks_long";
+  blocks_scratch(paper, root, "nothing generated\n");
+  const std::string acrobot = "micarl-Acrobot-v1-n50-eta1", mc = "micarl-MountainCar-v0-n50-eta0.1";
+  const auto constant = [](double v) { return [=](int, int) { return v; }; };
+  write_long(root, acrobot, "Acrobot-v1", 50, "all", 100, constant(-72), constant(1.6));
+  write_long(root, acrobot + "-fan200-long", "Acrobot-v1", 50, "200", 300,
+             [](int row, int seed) { return (row > 100 ? -67.0 : -72.0) + seed; },
+             [](int row, int seed) { return (row > 100 ? 0.8 : 1.6) + 0.01 * seed; });
+  // MountainCar: 3 of 5 longer seeds learn after row 150; 2 of the full cascade's 1M-step seeds learn.
+  write_long(root, mc, "MountainCar-v0", 50, "all", 100, [](int row, int seed) { return seed <= 2 && row > 80 ? -150.0 : -200.0; },
+             constant(0.1));
+  write_long(root, mc + "-fan50-long", "MountainCar-v0", 50, "50", 300,
+             [](int row, int seed) { return seed <= 3 && row > 150 ? -120.0 : -200.0; }, constant(0.1));
+  ClaimInputs in = inputs(root);
+  in.long_runs = {{"Acrobot-v1", {acrobot + ":fan200-long"}}, {"MountainCar-v0", {mc + ":fan50-long"}}};
+  auto macros = [&] {
+    std::ofstream(paper + "/paper/generated/claims.tex") << claims_latex(evaluate_claims(in));
+    REQUIRE(testing::run_shell(kFinals + paper + "/paper/blocks.sh > " + paper + "/out 2>&1") == 0);
+    std::map<std::string, std::string> found;
+    for (const auto& line : testing::read_lines(paper + "/paper/generated/blocks.tex")) {
+      const std::string head = "\\expandafter\\def\\csname long";
+      if (line.rfind(head, 0) != 0 || line.back() != '}') continue;
+      const auto end = line.find("\\endcsname{");
+      found[line.substr(head.size(), end - head.size())] = line.substr(end + 11, line.size() - end - 12);
+    }
+    return found;
+  };
+  auto m = macros();
+  CHECK(m["verdict:Acrobot-n50:residual"] == "holds");
+  CHECK(m["measured:Acrobot-n50:residual"].rfind("change of loss -0.8, 95\\% t interval [", 0) == 0);
+  CHECK(m["measured:Acrobot-n50:residual"].find(';') == std::string::npos);
+  CHECK(m["full:Acrobot-n50:residual"] == "1.6");
+  CHECK(m["verdict:Acrobot-n50:return"] == "holds");
+  CHECK(m["full:Acrobot-n50:return"] == "-72");
+  CHECK(m["count:MountainCar-n50:learns"] == "3 of 5 seeds");
+  CHECK(m["full:MountainCar-n50:learns"] == "2 of 5");
+  CHECK(m["verdict:MountainCar-n50:learns"] == "inconclusive at 5 seeds");  // (without "K seeds would decide it")
+  CHECK(m["measured:MountainCar-n50:learns"].rfind("share of seeds 0.6, 95\\% exact (Clopper-Pearson) interval [", 0) == 0);
+  // A provisional row keeps its mark; a row not run is "not run".
+  for (int seed = 4; seed <= 5; ++seed) fs::remove(root + "/runs/" + acrobot + "-fan200-long/seed" + std::to_string(seed) + ".csv");
+  m = macros();
+  CHECK(m["verdict:Acrobot-n50:residual"] == "holds (provisional: 3 of 5 seeds)");
+  for (int seed = 1; seed <= 3; ++seed) fs::remove(root + "/runs/" + acrobot + "-fan200-long/seed" + std::to_string(seed) + ".csv");
+  m = macros();
+  CHECK(m["verdict:Acrobot-n50:residual"].rfind("not run", 0) == 0);
+  fs::remove_all(root);
+  fs::remove_all(paper);
+}
+
 TEST_CASE("verdict_kind: a verdict's kind, as the summary counts it and the report's change tables compare it") {
   CHECK(verdict_kind("holds") == "holds");
   CHECK(verdict_kind("holds (provisional: 2 of 3 seeds)") == "holds");
