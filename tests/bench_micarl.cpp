@@ -3,12 +3,14 @@
 // run. Networks of the last iterations are built quickly from random frozen blocks; the timed
 // code is the real training code.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <string>
 
 #include "bench.hpp"
+#include "micarl/feature_store.hpp"
 #include "micarl/micarl.hpp"
 
 namespace micarl::bench {
@@ -158,6 +160,20 @@ void cartpole_iterations() {
 // cascade and for --fan-in 50; and each one's log-log slope over the four (least squares): about 2
 // when acting's quadratic cost dominates, at most 1 when the cost per iteration grows linearly;
 // and from each fit a whole run (1M steps full, 3M steps with the fan-in) and their ratio.
+
+// GB/s of one core reading a 600 MB array (the feature store's size at i = 300, n = 50) from
+// memory, the best of three sums (Eigen's packets, so the adds never wait on each other).
+double memory_read_bandwidth() {
+  Eigen::VectorXf a = Eigen::VectorXf::Ones(150'000'000);
+  double best = 0, sink = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto start = thread_cpu_clock::now();
+    sink += a.sum();
+    best = std::max(best, a.size() * sizeof(float) / seconds_since(start) * 1e-9);
+  }
+  if (sink != 3.0 * a.size()) std::printf("bench: (memory_read_bandwidth's sum is off: %g)\n", sink);
+  return best;
+}
 }  // namespace
 
 void cost() {
@@ -195,6 +211,21 @@ void cost() {
     (fan_in == CascadeQNetwork::kAllUnits ? full_run : fan_run) = run;
   }
   report("micarl_acrobot_n50_fan_in_50_3M_over_full_1M", fan_run / full_run, "x");
+  // The fan-in run's floor: every epoch of iteration i reads the feature store, phi_{i-1} of at
+  // least `samples` states (feature_store.hpp), from memory twice (the targets' pass and the
+  // minibatches; a minibatch's second read, its gradient, finds it in cache), so 2 E sum_i bytes(i)
+  // at the measured bandwidth, whatever the arithmetic: against the full cascade's 1M-step run.
+  const double bandwidth = memory_read_bandwidth();
+  report("memory_read_bandwidth", bandwidth, "GB/s");
+  MicaRLSettings s;
+  s.block_size = 50;
+  const int inputs = MicaRL("Acrobot-v1", s, 1).network().feature_size();
+  double bytes = 0;
+  for (int i = 1; i <= 300; ++i)
+    bytes += 2.0 * s.epochs * s.samples * sizeof(float) * FeatureStore::padded(inputs + (i - 1) * s.block_size);
+  const double floor_seconds = bytes / (bandwidth * 1e9);
+  report("micarl_acrobot_n50_fan_in_50_run_300_store_reads", floor_seconds / 60, "min");
+  report("micarl_acrobot_n50_fan_in_50_store_reads_over_full_1M", floor_seconds / full_run, "x");
 }
 
 void micarl() {
