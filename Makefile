@@ -209,6 +209,10 @@ MICARL     = $(BUILD)/micarl
 # (SEEDS='1 2', ENVS=CartPole-v1, SWEEP_N=3, as the tests do).
 REGISTRY = $(CONFIG_DIR)/experiments.mk
 include $(wildcard $(REGISTRY))
+# Without one of these keys every name composed from it would be silently empty (a grid stored as
+# seed.csv, no environments): stop, naming the key.
+REGISTRY_KEYS := envs seeds sweep_n sweep_eta sweep_e sweep_seed
+$(if $(wildcard $(REGISTRY)),$(foreach k,$(REGISTRY_KEYS),$(if $(strip $($k)),,$(error $(REGISTRY) has no '$k = ...' line))))
 SEEDS        := $(seeds)
 MORE_SEEDS   := $(more_seeds)
 FIGURE_SEEDS := $(figure_seeds)

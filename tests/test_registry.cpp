@@ -36,6 +36,24 @@ TEST_CASE("the registry: key = value lines, a # comment to the end of a line, wo
   fs::remove_all(dir);
 }
 
+TEST_CASE("make stops, naming the key, when the registry lacks one that names are composed from") {
+  const std::string dir = "build/test_registry_keys";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ifstream in("configs/experiments.mk");
+  std::ofstream out(dir + "/experiments.mk");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("sweep_seed", 0) != 0) out << line << "\n";
+  out.close();
+  REQUIRE(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory CONFIG_DIR=" + dir + " print-registry > " + dir +
+                    "/out 2>&1") != 0);
+  CHECK(read_text(dir + "/out").find(dir + "/experiments.mk has no 'sweep_seed = ...' line") != std::string::npos);
+  // With the key back, the same command works.
+  std::ofstream(dir + "/experiments.mk", std::ios::app) << "sweep_seed = 1\n";
+  CHECK(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory CONFIG_DIR=" + dir + " print-registry > " + dir + "/out 2>&1") == 0);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("the package's registry gives the claims every list, as make reads it") {
   micarl::ClaimInputs in;
   micarl::apply_registry(in, micarl::read_registry("configs/experiments.mk"));
