@@ -921,6 +921,10 @@ TEST_CASE("paper/blocks.sh: the article's sentences on the longer runs, from the
   CHECK(m["full:MountainCar-n50:learns"] == "2 of 5");
   CHECK(m["verdict:MountainCar-n50:learns"] == "inconclusive at 5 seeds");  // (without "K seeds would decide it")
   CHECK(m["measured:MountainCar-n50:learns"].rfind("share of seeds 0.6, 95\\% exact (Clopper-Pearson) interval [", 0) == 0);
+  // One seed missing is named as its file, without the braces of a list.
+  fs::remove(root + "/runs/" + acrobot + "-fan200-long/seed5.csv");
+  CHECK(find(evaluate_claims(in), "fan200-long: the Bellman residual falls").measured.find("missing: " + root + "/runs/" + acrobot +
+                                                                                          "-fan200-long/seed5.csv") != std::string::npos);
   // A provisional row keeps its mark; a row not run is "not run".
   for (int seed = 4; seed <= 5; ++seed) fs::remove(root + "/runs/" + acrobot + "-fan200-long/seed" + std::to_string(seed) + ".csv");
   m = macros();

@@ -50,6 +50,11 @@ struct SeedCurves {
 
 bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
 
+// The files of some seeds of one folder: dir/seed5.csv, or dir/seed{6,7,8}.csv (the shell's braces).
+std::string seed_files(const std::string& dir, const std::string& seeds) {
+  return dir + "/seed" + (seeds.find(',') == std::string::npos ? seeds : "{" + seeds + "}") + ".csv";
+}
+
 SeedCurves load(const std::string& results_dir, const std::string& config, const std::vector<int>& seeds) {
   SeedCurves c;
   c.config = config;
@@ -64,7 +69,7 @@ SeedCurves load(const std::string& results_dir, const std::string& config, const
     c.seeds.push_back(read_results(path));  // a malformed stored file is an error, not a verdict
     c.seed_ids.push_back(seed);
   }
-  if (!absent.empty()) c.missing = results_dir + "/runs/" + config + "/seed{" + absent + "}.csv";
+  if (!absent.empty()) c.missing = seed_files(results_dir + "/runs/" + config, absent);
   return c;
 }
 
@@ -1051,7 +1056,7 @@ AuthorsRuns load_authors(const ClaimInputs& in, const std::string& env, int n, c
   for (int seed : not_stored) absent += (absent.empty() ? "" : ",") + std::to_string(seed);
   a.curves.wanted = a.curves.seeds.size() + not_stored.size();
   if (!absent.empty())
-    a.curves.missing = dir + "/seed" + (absent.find(',') == std::string::npos ? absent : "{" + absent + "}") + ".csv (make authors-runs)";
+    a.curves.missing = seed_files(dir, absent) + " (make authors-runs)";
   else if (a.curves.seeds.empty())
     a.curves.missing = dir + "/seedK.csv (make authors-runs)";
   return a;
