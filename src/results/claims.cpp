@@ -740,14 +740,13 @@ void add_c3(std::vector<Check>& t, const ClaimInputs& in) {
                  std::string missing;
                  for (int n : r.inputs().sweep_n)
                    for (const auto& eta : r.inputs().sweep_eta) {
-                     const std::string path =
-                         r.inputs().results_dir + "/runs/" + sweep_config(env, n, eta, r.inputs().paper_epochs) + "/seed" +
-                         std::to_string(r.inputs().sweep_seed) + ".csv";
-                     if (!file_exists(path)) {
-                       missing = path;
+                     const SeedCurves c = load(r.inputs().results_dir, sweep_config(env, n, eta, r.inputs().paper_epochs),
+                                               {r.inputs().sweep_seed});
+                     if (!c.complete()) {
+                       missing = c.missing;
                        continue;
                      }
-                     m.passes += final_value(read_results(path), "reward") <= -199;
+                     m.passes += final_value(c.seeds.front(), "reward") <= -199;
                      ++m.seeds;
                    }
                  if (!missing.empty()) return grid_not_run(missing);
