@@ -209,10 +209,6 @@ MICARL     = $(BUILD)/micarl
 # (SEEDS='1 2', ENVS=CartPole-v1, SWEEP_N=3, as the tests do).
 REGISTRY = $(CONFIG_DIR)/experiments.mk
 include $(wildcard $(REGISTRY))
-# Without one of these keys every name composed from it would be silently empty (a grid stored as
-# seed.csv, no environments): stop, naming the key.
-REGISTRY_KEYS := envs seeds sweep_n sweep_eta sweep_e sweep_seed
-$(if $(wildcard $(REGISTRY)),$(foreach k,$(REGISTRY_KEYS),$(if $(strip $($k)),,$(error $(REGISTRY) has no '$k = ...' line))))
 SEEDS        := $(seeds)
 MORE_SEEDS   := $(more_seeds)
 FIGURE_SEEDS := $(figure_seeds)
@@ -315,6 +311,12 @@ SWEEP_N   := $(sweep_n)
 SWEEP_ETA := $(sweep_eta)
 SWEEP_E   := $(sweep_e)
 SWEEP_SEED := $(sweep_seed)
+# Without one of these every name composed from it would be silently empty (a grid stored as
+# seed.csv, no environments): stop, naming the registry's key. A value given on make's command
+# line (SEEDS='1 2') stands in for the key. (VARIABLE:key pairs.)
+REGISTRY_NEEDS := ENVS:envs SEEDS:seeds SWEEP_N:sweep_n SWEEP_ETA:sweep_eta SWEEP_E:sweep_e SWEEP_SEED:sweep_seed
+$(if $(wildcard $(REGISTRY)),$(foreach p,$(REGISTRY_NEEDS),$(if $(strip $($(word 1,$(subst :, ,$p)))),,\
+  $(error $(REGISTRY) has no '$(word 2,$(subst :, ,$p)) = ...' line))))
 sweep_cell = sweep/micarl-$(1)-n$(2)-eta$(3)-E$(4)
 $(foreach e,$(ENVS),$(foreach n,$(SWEEP_N),$(foreach x,$(SWEEP_ETA),$(foreach E,$(SWEEP_E),\
   $(eval SWEEP_ARGS_$(call sweep_cell,$e,$n,$x,$E) := --env $e --n $n --eta $x --epochs $E)\

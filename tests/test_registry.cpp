@@ -48,6 +48,9 @@ TEST_CASE("make stops, naming the key, when the registry lacks one that names ar
   REQUIRE(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory CONFIG_DIR=" + dir + " print-registry > " + dir +
                     "/out 2>&1") != 0);
   CHECK(read_text(dir + "/out").find(dir + "/experiments.mk has no 'sweep_seed = ...' line") != std::string::npos);
+  // A value on make's command line stands in for the key.
+  CHECK(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory CONFIG_DIR=" + dir + " SWEEP_SEED=1 print-registry > " + dir +
+                  "/out 2>&1") == 0);
   // With the key back, the same command works.
   std::ofstream(dir + "/experiments.mk", std::ios::app) << "sweep_seed = 1\n";
   CHECK(run_shell("MAKEFLAGS= MFLAGS= make -s --no-print-directory CONFIG_DIR=" + dir + " print-registry > " + dir + "/out 2>&1") == 0);
