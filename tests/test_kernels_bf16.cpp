@@ -165,4 +165,120 @@ TEST_CASE("bf16 training follows float training: a CartPole run learns, losses w
   CHECK(std::abs(ra.entropy - rb.entropy) < 0.05);
 }
 
+TEST_CASE("bf16 with a fan-in: the delta head's products on the rounded store and W_do, the block's in float, against a double reference") {
+  // A fan-in block (inputs [0, 5), recent units [20, 32)) over d = 48 stored rows, the bf16
+  // columns padded to 64: values_bf16 and one train_step_bf16 against the explicit formulas with
+  // only the head's inputs rounded; the controls show that the tolerance tells both roundings apart.
+  const int d = 48, n = 4, actions = 3, batch = 7;
+  const BlockInputs in{5, 20, 12};
+  DeltaModel<float> model(d, n, actions, Activation::tanh, in);
+  DeltaModel<double> layout(d, n, actions, Activation::tanh, in);  // the same views, on doubles
+  REQUIRE(model.rows_bf16() == 64);
+  Rng rng(311);
+  Eigen::VectorXf theta(model.parameter_count());
+  for (auto& v : theta) v = static_cast<float>(rng.uniform(-0.5, 0.5));
+  Eigen::MatrixXf x(d, batch);
+  for (auto& v : x.reshaped()) v = static_cast<float>(rng.uniform(-1, 1));
+  std::vector<bf16> xh(static_cast<std::size_t>(model.rows_bf16()) * batch, bf16(0));
+  std::vector<const float*> px(batch);
+  std::vector<const bf16*> pxh(batch);
+  Eigen::MatrixXd xr(d, batch);  // the rounded columns, exactly
+  for (int j = 0; j < batch; ++j) {
+    to_bf16(x.col(j).data(), xh.data() + j * model.rows_bf16(), d);
+    px[j] = x.col(j).data(), pxh[j] = xh.data() + j * model.rows_bf16();
+    for (int r = 0; r < d; ++r) xr(r, j) = from_bf16(pxh[j][r]);
+  }
+  std::vector<int> rows;
+  for (int r = 0; r < in.head; ++r) rows.push_back(r);
+  for (int r = 0; r < in.recent; ++r) rows.push_back(in.recent_first + r);
+  const auto rounded = [](const Eigen::MatrixXd& w) {
+    Eigen::MatrixXd out = w;
+    for (auto& v : out.reshaped()) v = from_bf16(to_bf16(static_cast<float>(v)));
+    return out;
+  };
+  // delta = W_do^T x_head + W_dn act(W_b^T x_block + b_b) + b_d, from theta in double.
+  struct Forward { Eigen::MatrixXd h, delta; };
+  const auto forward = [&](const Eigen::VectorXd& t, const Eigen::MatrixXd& x_block, const Eigen::MatrixXd& x_head, bool round_w) {
+    const Eigen::MatrixXd wb = layout.block_weights_t(t.data()), wdo = layout.delta_old_t(t.data());
+    Forward f;
+    f.h = ((wb.transpose() * x_block(rows, Eigen::all)).colwise() + Eigen::VectorXd(layout.block_bias(t.data()))).array().tanh();
+    f.delta = ((round_w ? rounded(wdo) : wdo).transpose() * x_head + Eigen::MatrixXd(layout.delta_new(t.data())) * f.h).colwise() +
+              Eigen::VectorXd(layout.delta_bias(t.data()));
+    return f;
+  };
+  const Eigen::VectorXd t0 = theta.cast<double>();
+  const Eigen::MatrixXd xd = x.cast<double>();
+  const Forward expected = forward(t0, xd, xr, true);
+
+  model.round_weights(theta.data());
+  Eigen::MatrixXf out(actions, batch);
+  model.values_bf16(theta.data(), px.data(), pxh.data(), batch, out);
+  const double tolerance = 1e-5;
+  CHECK((out.cast<double>() - expected.delta).cwiseAbs().maxCoeff() < tolerance);
+  CHECK((forward(t0, xd, xd, false).delta - expected.delta).cwiseAbs().maxCoeff() > 10 * tolerance);  // the head's rounding shows
+  CHECK((forward(t0, xr, xr, true).delta - expected.delta).cwiseAbs().maxCoeff() > 10 * tolerance);   // so would the block's
+
+  // One step: the loss, and the gradient as Adam's first moment keeps it ((1 - beta1) g from zero).
+  std::vector<int> a(batch);
+  std::vector<float> targets(batch);
+  for (int j = 0; j < batch; ++j) a[j] = rng.uniform_int(actions), targets[j] = static_cast<float>(rng.uniform(-2, 2));
+  Eigen::MatrixXd gd = Eigen::MatrixXd::Zero(batch, actions);  // dL/ddelta, states on rows
+  double loss = 0;
+  for (int j = 0; j < batch; ++j) {
+    const double r = expected.delta(a[j], j) - targets[j];
+    loss += r * r / batch;
+    gd(j, a[j]) = 2 * r / batch;
+  }
+  const Eigen::MatrixXd gu = ((gd * Eigen::MatrixXd(layout.delta_new(t0.data()))).array() *
+                              (1 - expected.h.transpose().array().square())).matrix();  // dL/du (batch x n)
+  Eigen::VectorXd g(t0.size());
+  layout.block_weights_t(g.data()) = xd(rows, Eigen::all) * gu;
+  layout.delta_old_t(g.data()) = xr * rounded(gd);  // the kernel's pairs round the residuals too
+  layout.block_bias(g.data()) = gu.colwise().sum().transpose();
+  layout.delta_new(g.data()) = gd.transpose() * expected.h.transpose();
+  layout.delta_bias(g.data()) = gd.colwise().sum().transpose();
+  Adam adam(theta.size());
+  Eigen::VectorXf grad(theta.size());
+  Eigen::VectorXf stepped = theta;
+  const float step_loss = model.train_step_bf16(stepped.data(), px.data(), pxh.data(), batch, a.data(), targets.data(),
+                                                grad.data(), adam);
+  CHECK(std::abs(step_loss - loss) < tolerance * (1 + loss));
+  const Eigen::Map<const Eigen::VectorXf> m(adam.first_moment_data(), theta.size());
+  CHECK((m.cast<double>() / 0.1 - g).cwiseAbs().maxCoeff() < tolerance * (1 + g.cwiseAbs().maxCoeff()));
+  CHECK(layout.delta_old_t(g.data()).cwiseAbs().maxCoeff() > 1e-3);
+  CHECK(layout.block_weights_t(g.data()).cwiseAbs().maxCoeff() > 1e-3);
+  // The rounded W_do followed the step: the values at the new theta are the formula's again.
+  CHECK((stepped.array() != theta.array()).any());
+  model.values_bf16(stepped.data(), px.data(), pxh.data(), batch, out);
+  CHECK((out.cast<double>() - forward(stepped.cast<double>(), xd, xr, true).delta).cwiseAbs().maxCoeff() < tolerance);
+}
+
+TEST_CASE("bf16 with a fan-in: an iteration learns as fp32's does, and a fan-in of every unit is the full cascade's bf16, bit for bit") {
+  MicaRLSettings s;  // CartPole's paper setting, a fan-in of one block
+  s.bf16 = true;
+  s.fan_in = s.block_size;
+  MicaRLSettings f = s;
+  f.bf16 = false;
+  MicaRL a("CartPole-v1", s, 7), b("CartPole-v1", f, 7);
+  for (int i = 0; i < 3; ++i) {
+    const IterationResult ra = a.iterate(), rb = b.iterate();
+    CAPTURE(i);
+    CHECK(ra.steps == rb.steps);
+    if (i == 0) CHECK(ra.reward == rb.reward);  // pi_1 is uniform in both: the same episodes
+    CHECK(std::abs(ra.loss - rb.loss) < 0.05 * rb.loss);
+    if (i == 0) CHECK(ra.loss != rb.loss);  // the products are bf16's
+  }
+  MicaRLSettings all = s;
+  all.fan_in = 100 * s.block_size;
+  MicaRLSettings full = s;
+  full.fan_in = CascadeQNetwork::kAllUnits;
+  MicaRL c("CartPole-v1", all, 3), e("CartPole-v1", full, 3);
+  for (int i = 0; i < 3; ++i) {
+    const IterationResult rc = c.iterate(), re = e.iterate();
+    CHECK(rc.loss == re.loss);
+    CHECK(rc.entropy == re.entropy);
+    CHECK(rc.reward == re.reward);
+  }
+}
+
 #endif  // MICARL_BF16_KERNELS

@@ -12,6 +12,7 @@
 
 #include "cli_helpers.hpp"
 #include "io/run_log.hpp"
+#include "micarl/bf16.hpp"
 
 namespace {
 
@@ -171,7 +172,7 @@ TEST_CASE("micarl train --help lists every option with its default") {
   std::remove("build/test_mc_help.txt");
 }
 
-TEST_CASE("--fan-in on the command line: all or a whole number; refused otherwise and with bf16; recorded when given") {
+TEST_CASE("--fan-in on the command line: all or a whole number, refused otherwise; with bf16 where the kernels are; recorded when given") {
   using micarl::testing::read_text;
   using micarl::testing::run_trainer;
   const std::string args = "--algo micarl --env CartPole-v1 --n 3 --samples 400 --epochs 2 --iterations 3 --envs 4 "
@@ -181,7 +182,11 @@ TEST_CASE("--fan-in on the command line: all or a whole number; refused otherwis
     CHECK(run_trainer(args + " --fan-in '" + bad + "' --out build/test_fan_bad.csv", "build/test_fan.out", "build/test_fan.err") == 2);
     CHECK(read_text("build/test_fan.err").find("--fan-in must be all or a whole number") != std::string::npos);
   }
-  CHECK(run_trainer(args + " --fan-in 3 --precision bf16 --out build/test_fan_bad.csv", "build/test_fan.out", "build/test_fan.err") == 2);
+  // With bf16 (where this binary has its kernels; elsewhere refused as any bf16 run).
+  CHECK(run_trainer(args + " --fan-in 3 --precision bf16 --out build/test_fan_bf16.csv", "build/test_fan.out", "build/test_fan.err") ==
+        (micarl::kBf16Kernels ? 0 : 2));
+  if (!micarl::kBf16Kernels) CHECK(read_text("build/test_fan.err").find("needs the bf16 kernels") != std::string::npos);
+  std::remove("build/test_fan_bf16.csv");
   CHECK(run_trainer(args + " --print-settings", "build/test_fan_default.txt", "build/test_fan.err") == 0);
   CHECK(read_text("build/test_fan_default.txt").find("fan-in") == std::string::npos);  // the paper's runs' records unchanged
   CHECK(run_trainer(args + " --fan-in 3 --print-settings", "build/test_fan_given.txt", "build/test_fan.err") == 0);

@@ -160,39 +160,53 @@ class DeltaModel {
   }
 
   // --- --precision bf16 (float only): the products read bf16 columns of the old features
-  // (rows padded with zeros to a multiple of 32) and F rounded to bf16 (f_bf16_, same
-  // padding), accumulating in float; theta, the heads and Adam stay float. ---
+  // (rows padded with zeros to a multiple of 32) and the weights over them rounded to bf16
+  // (f_bf16_, same padding), accumulating in float; theta, the heads and Adam stay float.
+  // The full cascade: F, every product. A fan-in block: the delta head's W_do over every feature
+  // (the products that stream the whole store); the block's own d_b rows stay float, read from
+  // the float columns x (its products are the fp32 path's). ---
   Eigen::Index rows_bf16() const { return (Eigen::Index(d_) + 31) / 32 * 32; }
-  // F_bf16 <- bf16(F) (after theta was set other than by train_step_bf16).
+  // The weight columns that are rounded: F's n + A, or W_do's A.
+  int columns_bf16() const { return reads_all() ? n_ + a_ : a_; }
+  // f_bf16_ <- bf16(F) or bf16(W_do^T) (after theta was set other than by train_step_bf16).
   void round_weights(const Scalar* theta) {
-    if (!reads_all()) throw std::logic_error("bf16 products need a block that reads every feature (no --fan-in)");
     const Eigen::Index rows = rows_bf16();
-    f_bf16_.assign(static_cast<std::size_t>(rows) * (n_ + a_), 0);
-    for (int j = 0; j < n_ + a_; ++j) to_bf16(theta + Eigen::Index(j) * d_, f_bf16_.data() + j * rows, d_);
+    const Scalar* first = reads_all() ? theta : theta + off_do();
+    f_bf16_.assign(static_cast<std::size_t>(rows) * columns_bf16(), 0);
+    for (int j = 0; j < columns_bf16(); ++j) to_bf16(first + Eigen::Index(j) * d_, f_bf16_.data() + j * rows, d_);
   }
-  // delta(s, .) (A x m) of the states x[0..m).
-  void values_bf16(const Scalar* theta, const bf16* const* x, int m, Eigen::Ref<Matrix> out) {
+  // delta(s, .) (A x m) of the states x[0..m) (their float columns x, bf16 columns xh).
+  void values_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m, Eigen::Ref<Matrix> out) {
     static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
 #ifdef MICARL_BF16_KERNELS
-    z_.resize(m, n_ + a_);
-    kernels::dot_products_bf16(d_, m, x, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, m);
+    forward_products_bf16(theta, x, xh, m);
     forward_heads(theta);
     out = z_.rightCols(a_).transpose();
 #else
     throw std::logic_error("this binary has no bf16 kernels");
 #endif
   }
-  // train_step with bf16 products; F_bf16 follows theta.
-  Scalar train_step_bf16(Scalar* theta, const bf16* const* x, int b, const int* actions, const Scalar* targets,
-                         Scalar* grad, Adam& adam) {
+  // train_step with bf16 products; f_bf16_ follows theta.
+  Scalar train_step_bf16(Scalar* theta, const Scalar* const* x, const bf16* const* xh, int b, const int* actions,
+                         const Scalar* targets, Scalar* grad, Adam& adam) {
     static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
 #ifdef MICARL_BF16_KERNELS
-    z_.resize(b, n_ + a_);
-    kernels::dot_products_bf16(d_, b, x, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, b);
+    forward_products_bf16(theta, x, xh, b);
     const Scalar loss = head_gradient(theta, b, actions, targets, grad);
     const AdamStep step = adam.begin_step();
-    kernels::outer_products_adam_bf16(d_, b, x, n_ + a_, g_.data(), b, step, theta, adam.first_moment_data(),
-                                      adam.second_moment_data(), d_, f_bf16_.data(), rows_bf16());
+    float* const m = adam.first_moment_data();
+    float* const v = adam.second_moment_data();
+    if (reads_all()) {
+      kernels::outer_products_adam_bf16(d_, b, xh, n_ + a_, g_.data(), b, step, theta, m, v, d_, f_bf16_.data(), rows_bf16());
+    } else {  // the block's two input ranges in float, as train_step; the head's rows in bf16
+      kernels::outer_products_adam(in_.head, b, x, n_, g_.data(), b, step, theta, m, v, db_);
+      if (in_.recent > 0)
+        kernels::outer_products_adam(in_.recent, b, shifted(x, b), n_, g_.data(), b, step, theta + in_.head,
+                                     m + in_.head, v + in_.head, db_);
+      const Eigen::Index o = off_do();
+      kernels::outer_products_adam_bf16(d_, b, xh, a_, g_.data() + Eigen::Index(n_) * b, b, step, theta + o, m + o,
+                                        v + o, d_, f_bf16_.data(), rows_bf16());
+    }
     adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
     return loss;
 #else
@@ -241,15 +255,33 @@ class DeltaModel {
       kernels::dot_products<Scalar>(d_, m, x, n_ + a_, theta, d_, z_.data(), 1, m, true);
       return;
     }
-    // A fan-in block: its input rows, plus its recent rows (read at their offset), then the head.
+    // A fan-in block: its own rows, then the head over every row.
+    block_products(theta, x, m);
+    kernels::dot_products<Scalar>(d_, m, x, a_, theta + off_do(), d_, z_.data() + Eigen::Index(n_) * m, 1, m, true);
+  }
+  // A fan-in block's pre-activations into z_'s first n columns: its input rows, plus its recent
+  // rows (read at their offset).
+  void block_products(const Scalar* theta, const Scalar* const* x, int m) {
     kernels::dot_products<Scalar>(in_.head, m, x, n_, theta, db_, z_.data(), 1, m, true);
     if (in_.recent > 0) {
       recent_.resize(m, n_);
       kernels::dot_products<Scalar>(in_.recent, m, shifted(x, m), n_, theta + in_.head, db_, recent_.data(), 1, m);
       z_.leftCols(n_) += recent_;
     }
-    kernels::dot_products<Scalar>(d_, m, x, a_, theta + off_do(), d_, z_.data() + Eigen::Index(n_) * m, 1, m, true);
   }
+#ifdef MICARL_BF16_KERNELS
+  // z_ (m x (n+A)) with bf16 products: X^T F on the bf16 columns (the full cascade), or a fan-in
+  // block's rows on the float columns and the delta head's on the bf16 ones.
+  void forward_products_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m) {
+    z_.resize(m, n_ + a_);
+    if (reads_all()) {
+      kernels::dot_products_bf16(d_, m, xh, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, m);
+      return;
+    }
+    block_products(theta, x, m);
+    kernels::dot_products_bf16(d_, m, xh, a_, f_bf16_.data(), rows_bf16(), z_.data() + Eigen::Index(n_) * m, 1, m);
+  }
+#endif
   // The same by Eigen's products, for the columns of a matrix (d x m).
   void forward_products(const Scalar* theta, const Eigen::Ref<const Matrix>& x) {
     zt_.resize(n_ + a_, x.cols());
@@ -325,7 +357,7 @@ class DeltaModel {
   int db_ = 0;  // rows the block reads
   Matrix z_, zt_, g_, x_, recent_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
   std::vector<const Scalar*> columns_, shifted_;
-  std::vector<bf16> f_bf16_;  // F rounded to bf16 (--precision bf16)
+  std::vector<bf16> f_bf16_;  // F (a fan-in block: W_do^T) rounded to bf16 (--precision bf16)
 };
 
 }  // namespace micarl

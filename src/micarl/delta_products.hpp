@@ -10,7 +10,9 @@
 //              kernels of micarl_kernels_avx512.cpp, F's gradient going from the product's registers
 //              straight into Adam's update (DeltaModel::train_step): bit for bit the reference's result.
 //   bf16       --precision bf16 (builds with AVX512_BF16): the products on the store's bf16 copy and
-//              the weights rounded to bf16, float sums (DeltaModel::train_step_bf16, values_bf16).
+//              the weights rounded to bf16, float sums (DeltaModel::train_step_bf16, values_bf16);
+//              with --fan-in, the delta head's products over every feature (the block's own rows
+//              stay float).
 #pragma once
 #include <Eigen/Core>
 #include <algorithm>
@@ -49,9 +51,10 @@ class DeltaProducts {
     for (int first = 0; first < states; first += kChunk) {
       const int count = std::min(kChunk, states - first);
       if (path_ == Path::bf16) {
+        columns_.resize(count);
         columns_bf16_.resize(count);
-        for (int j = 0; j < count; ++j) columns_bf16_[j] = store.column_bf16(first + j);
-        model.values_bf16(theta, columns_bf16_.data(), count, out.middleCols(first, count));
+        for (int j = 0; j < count; ++j) columns_[j] = store.column(first + j), columns_bf16_[j] = store.column_bf16(first + j);
+        model.values_bf16(theta, columns_.data(), columns_bf16_.data(), count, out.middleCols(first, count));
       } else {
         model.values(theta, store.first(states).middleCols(first, count), out.middleCols(first, count));
       }
@@ -67,14 +70,14 @@ class DeltaProducts {
     if (path_ == Path::bf16) {
       columns_bf16_.resize(b);
       for (int j = 0; j < b; ++j) columns_bf16_[j] = store.column_bf16(states[j]);
-      return model.train_step_bf16(theta, columns_bf16_.data(), b, actions, targets, grad, adam);
+      return model.train_step_bf16(theta, columns_.data(), columns_bf16_.data(), b, actions, targets, grad, adam);
     }
     return model.train_step(theta, columns_.data(), b, actions, targets, grad, adam);  // fused or reference
   }
 
  private:
   Path path_;
-  std::vector<const float*> columns_;     // a minibatch's columns
+  std::vector<const float*> columns_;     // a minibatch's columns (or a group of stored states')
   std::vector<const bf16*> columns_bf16_;  // the same, or a group of stored states' (values)
 };
 

@@ -34,7 +34,8 @@ void add_micarl_options(po::options_description& o) {
       ("precision", po::value<std::string>()->default_value("fp32"),
        "fp32|bf16: the inputs of training's products (feature store, block and delta weights) as float, or "
        "rounded to bfloat16 with float sums (master weights, heads, Adam and acting stay float; needs a CPU "
-       "with AVX512_BF16)")
+       "with AVX512_BF16). With --fan-in, bf16 is the delta head's products over every feature; the "
+       "block's over its own inputs stay float")
       ("scale-states", po::value<std::string>()->default_value("all"),
        "all|s: the states whose pre-activations scale and centre a new unit: every state stored in the "
        "iteration (s, the last s' of each copy, reset states), or the transitions' states s only (the "
@@ -92,8 +93,6 @@ MicaRLSettings micarl_settings(const po::variables_map& vm) {
     throw ConfigError("--scale-states must be all or s (got '" + scale_states + "')");
   s.scale_over_s = scale_states == "s";
   s.fan_in = parse_fan_in(vm);
-  if (s.bf16 && s.fan_in != CascadeQNetwork::kAllUnits)
-    throw ConfigError("--precision bf16 and --fan-in: the bf16 products are written for the full cascade only (use fp32)");
   try {
     s.activation = parse_activation(vm["activation"].as<std::string>());
   } catch (const std::invalid_argument& e) {

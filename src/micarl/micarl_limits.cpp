@@ -32,8 +32,9 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
     trainable = 4 * (reads * n + rows * a + n + a * n + a);
   }
   const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
-  // --precision bf16: the store's bf16 copy (rows padded to 32) and F's, at 2 bytes a value.
-  const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + n + a)) : 0;
+  // --precision bf16: the store's bf16 copy (rows padded to 32) and F's (a fan-in: W_do's), at 2 bytes a value.
+  const double rounded = s.fan_in == CascadeQNetwork::kAllUnits ? n + a : a;
+  const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + rounded)) : 0;
   return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
 }
 
