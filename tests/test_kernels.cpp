@@ -4,6 +4,7 @@
 // the gradient followed by Adam::update, bit for bit.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -114,6 +115,42 @@ TEST_CASE("outer_products_adam is the gradient then Adam's step, bit for bit, ov
     CHECK(p_fused.allFinite());
   }
 }
+
+#ifdef MICARL_AVX512_KERNELS
+TEST_CASE("unit_products: a fan-in block's two row ranges against its units, within float rounding of the double product") {
+  // (head, first, recent, states, units): inputs only, both ranges, more than 64 units, one unit.
+  struct UnitShape { int head, first, recent, states, units; };
+  Rng rng(97);
+  for (const UnitShape u : {UnitShape{6, 6, 0, 5, 50}, UnitShape{6, 106, 50, 16, 50}, UnitShape{4, 14, 10, 7, 10},
+                            UnitShape{3, 40, 37, 9, 70}, UnitShape{2, 2, 1, 1, 1}, UnitShape{5, 9, 200, 64, 16}})
+    for (const bool contiguous : {true, false}) {
+      CAPTURE(u.units);
+      CAPTURE(contiguous);
+      const int d = u.head + u.recent, length = u.first + u.recent;
+      const Eigen::MatrixXf x = random_matrix(length, u.states, rng), w = random_matrix(u.units, d, rng);
+      const Eigen::Index ldw = (u.units + 15) / 16 * 16;
+      Eigen::MatrixXf wr = Eigen::MatrixXf::Zero(ldw, d);  // row after row: column r holds row r's units
+      wr.topRows(u.units) = w;
+      const auto px = column_pointers(x);
+      // out[b*sb + j*sj]: units contiguous per state, or states contiguous per unit.
+      const Eigen::Index sb = contiguous ? u.units : 1, sj = contiguous ? 1 : u.states;
+      std::vector<float> out(static_cast<std::size_t>(u.units) * u.states, -7.0f);
+      kernels::unit_products(u.head, u.first, u.recent, u.states, px.data(), u.units, wr.data(), ldw, out.data(), sb, sj);
+      Eigen::MatrixXd rows(d, u.states);
+      rows.topRows(u.head) = x.topRows(u.head).cast<double>();
+      rows.bottomRows(u.recent) = x.middleRows(u.first, u.recent).cast<double>();
+      const Eigen::MatrixXd expected = w.cast<double>() * rows;  // (units x states)
+      double worst = 0;
+      for (int b = 0; b < u.states; ++b)
+        for (int j = 0; j < u.units; ++j) worst = std::max(worst, std::abs(out[b * sb + j * sj] - expected(j, b)));
+      CHECK(worst < 1e-5 * d);
+      // Each sum is taken in row order: the first unit of the first state, summed here the same way.
+      float sequential = 0;
+      for (int r = 0; r < d; ++r) sequential = std::fma(x(r < u.head ? r : u.first + r - u.head, 0), w(0, r), sequential);
+      CHECK(out[0] == sequential);
+    }
+}
+#endif
 
 TEST_CASE("DeltaModel::train_step equals loss_and_gradient then Adam::step, bit for bit") {
   Rng rng(104);

@@ -62,6 +62,13 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
         kernels::dot_products<float>(d, static_cast<int>(m), columns_.data(), block_size_, w, d,
                                      features.data() + row, features.outerStride(), 1);
       } else {  // the input rows, then the recent units' rows [first, row), read in place
+#ifdef MICARL_AVX512_KERNELS
+        // The units along the lanes (block_weights_rows_): a few dozen rows per unit are too few
+        // for dot products, whose sums end in a reduction across the lanes.
+        const Eigen::MatrixXf& wr = block_weights_rows_[k];
+        kernels::unit_products(input_size_, first, d - input_size_, static_cast<int>(m), columns_.data(), block_size_,
+                               wr.data(), wr.rows(), features.data() + row, features.outerStride(), 1);
+#else
         kernels::dot_products<float>(input_size_, static_cast<int>(m), columns_.data(), block_size_, w, d,
                                      features.data() + row, features.outerStride(), 1);
         recent_columns_.resize(m);
@@ -70,6 +77,7 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
         kernels::dot_products<float>(d - input_size_, static_cast<int>(m), recent_columns_.data(), block_size_,
                                      w + input_size_, d, recent_.data(), block_size_, 1);
         features.middleRows(row, block_size_) += recent_;
+#endif
       }
       auto h = features.middleRows(row, block_size_);
       h.colwise() += block_bias_[k];
@@ -125,6 +133,11 @@ void CascadeQNetwork::add_block(const Eigen::Ref<const Eigen::MatrixXf>& weights
   if (weights_t.rows() != block_input_size(blocks()) || weights_t.cols() != block_size_ || bias.size() != block_size_)
     throw std::invalid_argument("add_block: a block reads the features of its fan-in (all, or the input and the recent units) and has n units");
   block_weights_t_.emplace_back(weights_t);
+  if (kernels::kHandKernels && fan_in_ != kAllUnits) {  // row after row, for kernels::unit_products
+    Eigen::MatrixXf rows = Eigen::MatrixXf::Zero((block_size_ + 15) / 16 * 16, weights_t.rows());
+    rows.topRows(block_size_) = weights_t.transpose();
+    block_weights_rows_.push_back(std::move(rows));
+  }
   block_bias_.emplace_back(bias);
   // Pad both heads with zero columns for the new units.
   for (Eigen::MatrixXf* head : {&q_weights_, &sum_weights_}) {

@@ -110,6 +110,9 @@ class CascadeQNetwork {
   Activation activation_;
   int fan_in_;
   std::vector<Eigen::MatrixXf> block_weights_t_;
+  // With a fan-in and the AVX-512 kernels: each block's weights transposed back, one column of
+  // n units (rows padded to 16) per feature it reads, for kernels::unit_products.
+  std::vector<Eigen::MatrixXf> block_weights_rows_;
   std::vector<Eigen::VectorXf> block_bias_;
   Eigen::MatrixXf q_weights_, sum_weights_;
   Eigen::VectorXf q_bias_, sum_bias_;

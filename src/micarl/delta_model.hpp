@@ -262,6 +262,19 @@ class DeltaModel {
   // A fan-in block's pre-activations into z_'s first n columns: its input rows, plus its recent
   // rows (read at their offset).
   void block_products(const Scalar* theta, const Scalar* const* x, int m) {
+#ifdef MICARL_AVX512_KERNELS
+    if constexpr (std::is_same_v<Scalar, float>) {
+      // The units along the lanes (kernels::unit_products): W_b row after row, the states' sums
+      // per unit contiguous, then into z_'s first n columns.
+      const Eigen::Index ldw = (n_ + 15) / 16 * 16;
+      rows_.setZero(ldw, db_);
+      rows_.topRows(n_) = block_weights_t(theta).transpose();
+      units_.resize(ldw, m);
+      kernels::unit_products(in_.head, in_.recent_first, in_.recent, m, x, n_, rows_.data(), ldw, units_.data(), ldw, 1);
+      z_.leftCols(n_) = units_.topRows(n_).transpose();
+      return;
+    }
+#endif
     kernels::dot_products<Scalar>(in_.head, m, x, n_, theta, db_, z_.data(), 1, m, true);
     if (in_.recent > 0) {
       recent_.resize(m, n_);
@@ -355,7 +368,7 @@ class DeltaModel {
   Activation activation_ = Activation::tanh;
   BlockInputs in_;
   int db_ = 0;  // rows the block reads
-  Matrix z_, zt_, g_, x_, recent_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
+  Matrix z_, zt_, g_, x_, recent_, rows_, units_;  // workspaces: pre-activations / outputs (B x (n+A)), gradients, gathered X
   std::vector<const Scalar*> columns_, shifted_;
   std::vector<bf16> f_bf16_;  // F (a fan-in block: W_do^T) rounded to bf16 (--precision bf16)
 };

@@ -174,6 +174,13 @@ void outer_products<float>(Eigen::Index length, int count_x, const float* const*
 // Adam's step `step` on p with its moments m and v (same layout), the gradient never stored.
 void outer_products_adam(Eigen::Index length, int count_x, const float* const* x, int count_g, const float* g,
                          Eigen::Index ldg, const AdamStep& step, float* p, float* m, float* v, Eigen::Index ld);
+// A fan-in block's products (a few dozen rows, n units), the units along the vector lanes, so that
+// no sum is reduced across lanes: out[b*sb + j*sj] = sum_r x[b][row_r] wr[r*ldw + j], j < count_w,
+// over the rows [0, head) and then [first, first + recent) of x[b] in that order (r counts them),
+// each sum taken in that order. wr holds the weights row after row (ldw: a multiple of 16, at least
+// count_w; zero past count_w).
+void unit_products(Eigen::Index head, Eigen::Index first, Eigen::Index recent, int count_x, const float* const* x,
+                   int count_w, const float* wr, Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj);
 #else
 constexpr bool kHandKernels = false;
 #endif

@@ -16,7 +16,10 @@
 // accumulators are needed to keep both busy):
 //   dot:   4 states x up to 6 weight columns = 24 accumulators of 16 partial sums; per 16 rows
 //          10 loads feed 24 FMAs. Rows go in chunks of kRows (4 KB of each column), so that one
-//          chunk of all the columns stays in the second-level cache while every tile reads it.
+//          chunk of all the columns stays in the second-level cache while every tile reads it
+//          (one tile: whole columns).
+//   units: a fan-in block's few dozen rows against its n units, the units along the lanes (no
+//          reduction across lanes: the dot kernels' reductions would cost more than their sums).
 //   outer: 4 packets (64 rows) x up to 6 columns = 24 accumulators; per state 4 loads and 6
 //          broadcasts feed 24 FMAs. The 64 rows of all the states (16 KB for a minibatch) stay in
 //          the first-level cache across the column tiles.
@@ -221,8 +224,13 @@ void dot_products<float>(Index length, int count_x, const float* const* x, int c
       for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
     return;
   }
-  for (Index r0 = 0; r0 < length; r0 += kRows) {
-    const Index r1 = std::min(length, r0 + kRows);
+  // Rows in chunks, so that a chunk of every state stays in cache while each column tile reads it;
+  // with a single tile (count_w <= kColumns: a fan-in's delta head, A columns) nothing is read
+  // twice, and each state streams its whole column at once. (No stored run has such a product
+  // on these kernels: the full cascade's have n + A >= 12 columns.)
+  const Index chunk = count_w <= kColumns ? length : kRows;
+  for (Index r0 = 0; r0 < length; r0 += chunk) {
+    const Index r1 = std::min(length, r0 + chunk);
     const bool add = r0 > 0;
     for (int j = 0; j < count_w;) {
       const int jb = tile_width(count_w, j);
@@ -256,6 +264,89 @@ void outer_products_adam(Index length, int count_x, const float* const* x, int c
   outer<true>(length, count_x, x, count_g, g, ldg, p, ld, &step, m, v);
 }
 
+// ---------------------------------------------------------------------------------------------
+// unit_products: BB states x P packets of 16 units, one broadcast of x[b][row] per state and row
+// against the row's P packets of weights; the rows in order, so each sum is sequential.
+namespace {
+
+template <int BB, int P>
+inline void unit_tile(Index head, Index first, Index recent, const float* const* x, int units, const float* wr,
+                      Index ldw, float* out, Index sb, Index sj) {
+  __m512 acc[BB][P];
+  for (int i = 0; i < BB; ++i)
+    for (int p = 0; p < P; ++p) acc[i][p] = _mm512_setzero_ps();
+  // The rows [0, head), then [first, first + recent), written out twice: a lambda capturing the
+  // accumulators, or in_register on the weights' packets, makes GCC keep them in memory (here the
+  // weights are better as the FMAs' memory operands, from the first-level cache).
+  const float* xr[BB];
+  for (int i = 0; i < BB; ++i) xr[i] = x[i];
+  const float* w = wr;
+  for (Index r = 0; r < head; ++r, w += ldw) {
+    __m512 wv[P];
+    for (int p = 0; p < P; ++p) {
+      wv[p] = _mm512_loadu_ps(w + 16 * p);
+    }
+    for (int i = 0; i < BB; ++i) {
+      const __m512 xv = _mm512_set1_ps(xr[i][r]);
+      for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, wv[p], acc[i][p]);
+    }
+  }
+  for (int i = 0; i < BB; ++i) xr[i] = x[i] + first;
+  for (Index r = 0; r < recent; ++r, w += ldw) {
+    __m512 wv[P];
+    for (int p = 0; p < P; ++p) {
+      wv[p] = _mm512_loadu_ps(w + 16 * p);
+    }
+    for (int i = 0; i < BB; ++i) {
+      const __m512 xv = _mm512_set1_ps(xr[i][r]);
+      for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, wv[p], acc[i][p]);
+    }
+  }
+  for (int i = 0; i < BB; ++i)
+    for (int p = 0; p < P; ++p) {
+      const int from = 16 * p, count = std::min(16, units - from);
+      if (count <= 0) continue;  // (not break: the loops must unroll)
+      if (sj == 1) {
+        _mm512_mask_storeu_ps(out + i * sb + from, tail_mask(count), acc[i][p]);
+      } else {
+        alignas(64) float lanes[16];
+        _mm512_store_ps(lanes, acc[i][p]);
+        for (int j = 0; j < count; ++j) out[i * sb + (from + j) * sj] = lanes[j];
+      }
+    }
+}
+
+template <int P>
+void unit_packets(Index head, Index first, Index recent, int count_x, const float* const* x, int units,
+                  const float* wr, Index ldw, float* out, Index sb, Index sj) {
+  for (int b = 0; b < count_x; b += kStates) {
+    switch (std::min(kStates, count_x - b)) {
+      case 4: unit_tile<4, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
+      case 3: unit_tile<3, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
+      case 2: unit_tile<2, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
+      default: unit_tile<1, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
+    }
+  }
+}
+
+}  // namespace
+
+void unit_products(Index head, Index first, Index recent, int count_x, const float* const* x, int count_w,
+                   const float* wr, Index ldw, float* out, Index sb, Index sj) {
+  // Up to 4 packets (64 units) per pass over the rows; wider blocks in several passes.
+  for (int j = 0; j < count_w; j += 64) {
+    const int units = std::min(64, count_w - j), packets = (units + 15) / 16;
+    const float* w = wr + j;
+    float* o = out + j * sj;
+    switch (packets) {
+      case 4: unit_packets<4>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
+      case 3: unit_packets<3>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
+      case 2: unit_packets<2>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
+      default: unit_packets<1>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
+    }
+  }
+}
+
 #ifdef MICARL_BF16_KERNELS
 // ---------------------------------------------------------------------------------------------
 // bf16 inputs, float accumulation: VDPBF16PS adds, in each of its 16 float lanes, the products of
@@ -274,7 +365,7 @@ inline void in_register(__m512i& v) { __asm__("" : "+v"(v)); }
 
 template <int BB, int JB>
 inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* w, Index ldw, float* out, Index sb,
-                          Index sj, bool add) {
+                          Index sj, bool add, const bf16* const* prefetch) {
   __m512 acc[BB][JB];
   for (int i = 0; i < BB; ++i)
     for (int j = 0; j < JB; ++j) acc[i][j] = _mm512_setzero_ps();
@@ -282,6 +373,8 @@ inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* 
   for (; r + 32 <= r1; r += 32) {
     __m512i xv[BB];
     for (int i = 0; i < BB; ++i) xv[i] = _mm512_loadu_si512(x[i] + r);
+    if (prefetch)
+      for (int i = 0; i < BB; ++i) _mm_prefetch(reinterpret_cast<const char*>(prefetch[i] + r), _MM_HINT_T0);
     for (int j = 0; j < JB; ++j) {
       __m512i wv = _mm512_loadu_si512(w + j * ldw + r);
       in_register(wv);
@@ -307,14 +400,14 @@ inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* 
 
 template <int BB>
 inline void dot_tile_bf16_columns(int jb, Index r0, Index r1, const bf16* const* x, const bf16* w, Index ldw,
-                                  float* out, Index sb, Index sj, bool add) {
+                                  float* out, Index sb, Index sj, bool add, const bf16* const* prefetch) {
   switch (jb) {
-    case 6: dot_tile_bf16<BB, 6>(r0, r1, x, w, ldw, out, sb, sj, add); break;
-    case 5: dot_tile_bf16<BB, 5>(r0, r1, x, w, ldw, out, sb, sj, add); break;
-    case 4: dot_tile_bf16<BB, 4>(r0, r1, x, w, ldw, out, sb, sj, add); break;
-    case 3: dot_tile_bf16<BB, 3>(r0, r1, x, w, ldw, out, sb, sj, add); break;
-    case 2: dot_tile_bf16<BB, 2>(r0, r1, x, w, ldw, out, sb, sj, add); break;
-    default: dot_tile_bf16<BB, 1>(r0, r1, x, w, ldw, out, sb, sj, add); break;
+    case 6: dot_tile_bf16<BB, 6>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 5: dot_tile_bf16<BB, 5>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 4: dot_tile_bf16<BB, 4>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 3: dot_tile_bf16<BB, 3>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    case 2: dot_tile_bf16<BB, 2>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
+    default: dot_tile_bf16<BB, 1>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
   }
 }
 
@@ -323,7 +416,7 @@ inline void dot_tile_bf16_columns(int jb, Index r0, Index r1, const bf16* const*
 template <int RV, int JB, bool kAdam>
 inline void outer_tile_bf16(Index r, Index length, int count_pairs, const bf16* const* x2, const std::uint32_t* pairs,
                             Index ldp, float* out, Index ldo, const AdamStep* adam, float* m, float* v, bf16* pb,
-                            Index ldb) {
+                            Index ldb, bool prefetch) {
   __m512 acc[2 * RV][JB];
   for (int i = 0; i < 2 * RV; ++i)
     for (int j = 0; j < JB; ++j) acc[i][j] = _mm512_setzero_ps();
@@ -331,6 +424,11 @@ inline void outer_tile_bf16(Index r, Index length, int count_pairs, const bf16* 
     const bf16* xa = x2[2 * q] + r;
     const bf16* xb = x2[2 * q + 1] + r;
     __m512i xv[2 * RV];
+    if (prefetch)  // the next rows of these two states, for the next row block
+      for (int u = 0; u < RV; ++u) {
+        _mm_prefetch(reinterpret_cast<const char*>(xa + 32 * (RV + u)), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(xb + 32 * (RV + u)), _MM_HINT_T0);
+      }
     for (int u = 0; u < RV; ++u) {
       const __m512i a = _mm512_loadu_si512(xa + 32 * u), b = _mm512_loadu_si512(xb + 32 * u);
       xv[2 * u] = _mm512_unpacklo_epi16(a, b);      // rows 0-3, 8-11, 16-19, 24-27 of the 32
@@ -363,14 +461,14 @@ inline void outer_tile_bf16(Index r, Index length, int count_pairs, const bf16* 
 template <int RV, bool kAdam>
 inline void outer_tile_bf16_columns(int jb, Index r, Index length, int count_pairs, const bf16* const* x2,
                                     const std::uint32_t* pairs, Index ldp, float* out, Index ldo, const AdamStep* adam,
-                                    float* m, float* v, bf16* pb, Index ldb) {
+                                    float* m, float* v, bf16* pb, Index ldb, bool prefetch) {
   switch (jb) {
-    case 6: outer_tile_bf16<RV, 6, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
-    case 5: outer_tile_bf16<RV, 5, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
-    case 4: outer_tile_bf16<RV, 4, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
-    case 3: outer_tile_bf16<RV, 3, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
-    case 2: outer_tile_bf16<RV, 2, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
-    default: outer_tile_bf16<RV, 1, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb); break;
+    case 6: outer_tile_bf16<RV, 6, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
+    case 5: outer_tile_bf16<RV, 5, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
+    case 4: outer_tile_bf16<RV, 4, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
+    case 3: outer_tile_bf16<RV, 3, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
+    case 2: outer_tile_bf16<RV, 2, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
+    default: outer_tile_bf16<RV, 1, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
   }
 }
 
@@ -396,6 +494,7 @@ void outer_bf16(Index length, int count_x, const bf16* const* x, int count_g, co
     }
   for (Index r = 0; r < length; r += 64) {
     const bool two = r + 32 < length;
+    const bool more = r + 64 < length;
     for (int j = 0; j < count_g;) {
       const int jb = tile_width(count_g, j);
       const std::uint32_t* pj = pairs.data() + std::size_t(j) * count_pairs;
@@ -403,10 +502,11 @@ void outer_bf16(Index length, int count_x, const bf16* const* x, int count_g, co
       float* mj = kAdam ? m + j * ldo : nullptr;
       float* vj = kAdam ? v + j * ldo : nullptr;
       bf16* bj = kAdam ? pb + j * ldb : nullptr;
+      const bool prefetch = more && j == 0;  // once per row block
       if (two)
-        outer_tile_bf16_columns<2, kAdam>(jb, r, length, count_pairs, x2.data(), pj, count_pairs, oj, ldo, adam, mj, vj, bj, ldb);
+        outer_tile_bf16_columns<2, kAdam>(jb, r, length, count_pairs, x2.data(), pj, count_pairs, oj, ldo, adam, mj, vj, bj, ldb, prefetch);
       else
-        outer_tile_bf16_columns<1, kAdam>(jb, r, length, count_pairs, x2.data(), pj, count_pairs, oj, ldo, adam, mj, vj, bj, ldb);
+        outer_tile_bf16_columns<1, kAdam>(jb, r, length, count_pairs, x2.data(), pj, count_pairs, oj, ldo, adam, mj, vj, bj, ldb, prefetch);
       j += jb;
     }
   }
@@ -421,20 +521,24 @@ void dot_products_bf16(Index length, int count_x, const bf16* const* x, int coun
       for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
     return;
   }
-  for (Index r0 = 0; r0 < length; r0 += kRowsBf16) {
-    const Index r1 = std::min(length, r0 + kRowsBf16);
+  const Index chunk = count_w <= kColumns ? length : kRowsBf16;  // one column tile: see dot_products
+  for (Index r0 = 0; r0 < length; r0 += chunk) {
+    const Index r1 = std::min(length, r0 + chunk);
     const bool add = r0 > 0;
     for (int j = 0; j < count_w;) {
       const int jb = tile_width(count_w, j);
       for (int b = 0; b < count_x; b += kStates) {
+        const int bb = std::min(kStates, count_x - b);
+        // On the first column tile the states come from memory: fetch the next tile's meanwhile.
+        const bf16* const* ahead = j == 0 && b + kStates + bb <= count_x ? x + b + kStates : nullptr;
         const bf16* const* xb = x + b;
         const bf16* wj = w + j * ldw;
         float* o = out + b * sb + j * sj;
-        switch (std::min(kStates, count_x - b)) {
-          case 4: dot_tile_bf16_columns<4>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add); break;
-          case 3: dot_tile_bf16_columns<3>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add); break;
-          case 2: dot_tile_bf16_columns<2>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add); break;
-          default: dot_tile_bf16_columns<1>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add); break;
+        switch (bb) {
+          case 4: dot_tile_bf16_columns<4>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead); break;
+          case 3: dot_tile_bf16_columns<3>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
+          case 2: dot_tile_bf16_columns<2>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
+          default: dot_tile_bf16_columns<1>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
         }
       }
       j += jb;
