@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "bench.hpp"
 #include "micarl/feature_store.hpp"
@@ -178,16 +179,22 @@ double memory_read_bandwidth() {
 
 void cost() {
   const int iterations[] = {50, 100, 200, 300};
-  double full_run = 0, fan_run = 0;  // seconds of a whole run, from each fit
-  for (int fan_in : {CascadeQNetwork::kAllUnits, 50}) {
-    const std::string name = fan_in == CascadeQNetwork::kAllUnits ? "full" : "fan_in_" + std::to_string(fan_in);
+  // The variants timed: the paper's cascade (1M steps), --fan-in 50 (3M steps), and --fan-in 50
+  // with --precision bf16 where this binary has the bf16 kernels (the delta head's passes over
+  // the store read its bf16 copy: half the bytes).
+  struct Variant { std::string name; int fan_in; bool bf16; int run_iterations; };
+  std::vector<Variant> variants = {{"full", CascadeQNetwork::kAllUnits, false, 100}, {"fan_in_50", 50, false, 300}};
+  if (kBf16Kernels) variants.push_back({"fan_in_50_bf16", 50, true, 300});
+  double full_run = 0;  // seconds of the full cascade's 1M-step run, from its fit
+  for (const Variant& v : variants) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (int i : iterations) {
       MicaRLSettings s;
       s.block_size = 50;
       s.eta = 1;
       s.iterations = 300;
-      s.fan_in = fan_in;
+      s.fan_in = v.fan_in;
+      s.bf16 = v.bf16;
       MicaRL agent("Acrobot-v1", s, 1);
       Rng rng(5);
       grow_randomly(agent.mutable_network(), i - 2, rng);
@@ -195,37 +202,44 @@ void cost() {
       const auto start = thread_cpu_clock::now();
       agent.iterate();  // iteration i
       const double seconds = seconds_since(start);
-      report(("micarl_acrobot_n50_" + name + "_iteration_" + std::to_string(i)).c_str(), seconds, "s");
+      report(("micarl_acrobot_n50_" + v.name + "_iteration_" + std::to_string(i)).c_str(), seconds, "s");
       const double x = std::log(double(i)), y = std::log(seconds);
       sx += x, sy += y, sxx += x * x, sxy += x * y;
     }
     const double k = std::size(iterations);
     const double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx), intercept = (sy - slope * sx) / k;
-    report(("micarl_acrobot_n50_" + name + "_slope").c_str(), slope, "x");
+    report(("micarl_acrobot_n50_" + v.name + "_slope").c_str(), slope, "x");
     // A whole run from the fit seconds(i) = exp(intercept) i^slope: the paper's 100 iterations (1M
     // steps) for the full cascade, 300 (3M steps) for the fan-in; the same machine, the same run.
-    const int run_iterations = fan_in == CascadeQNetwork::kAllUnits ? 100 : 300;
     double run = 0;
-    for (int i = 1; i <= run_iterations; ++i) run += std::exp(intercept) * std::pow(double(i), slope);
-    report(("micarl_acrobot_n50_" + name + "_run_" + std::to_string(run_iterations) + "_fit").c_str(), run / 60, "min");
-    (fan_in == CascadeQNetwork::kAllUnits ? full_run : fan_run) = run;
+    for (int i = 1; i <= v.run_iterations; ++i) run += std::exp(intercept) * std::pow(double(i), slope);
+    report(("micarl_acrobot_n50_" + v.name + "_run_" + std::to_string(v.run_iterations) + "_fit").c_str(), run / 60, "min");
+    if (v.fan_in == CascadeQNetwork::kAllUnits)
+      full_run = run;
+    else
+      report(("micarl_acrobot_n50_" + v.name + "_3M_over_full_1M").c_str(), run / full_run, "x");
   }
-  report("micarl_acrobot_n50_fan_in_50_3M_over_full_1M", fan_run / full_run, "x");
   // The fan-in run's floor: every epoch of iteration i reads the feature store, phi_{i-1} of at
   // least `samples` states (feature_store.hpp), from memory twice (the targets' pass and the
   // minibatches; a minibatch's second read, its gradient, finds it in cache), so 2 E sum_i bytes(i)
   // at the measured bandwidth, whatever the arithmetic: against the full cascade's 1M-step run.
+  // With bf16 the two passes read the store's bf16 copy (2 bytes a value, rows padded to 32).
   const double bandwidth = memory_read_bandwidth();
   report("memory_read_bandwidth", bandwidth, "GB/s");
   MicaRLSettings s;
   s.block_size = 50;
   const int inputs = MicaRL("Acrobot-v1", s, 1).network().feature_size();
-  double bytes = 0;
-  for (int i = 1; i <= 300; ++i)
-    bytes += 2.0 * s.epochs * s.samples * sizeof(float) * FeatureStore::padded(inputs + (i - 1) * s.block_size);
-  const double floor_seconds = bytes / (bandwidth * 1e9);
-  report("micarl_acrobot_n50_fan_in_50_run_300_store_reads", floor_seconds / 60, "min");
-  report("micarl_acrobot_n50_fan_in_50_store_reads_over_full_1M", floor_seconds / full_run, "x");
+  for (const Variant& v : variants) {
+    if (v.fan_in == CascadeQNetwork::kAllUnits) continue;
+    double bytes = 0;
+    for (int i = 1; i <= v.run_iterations; ++i) {
+      const double rows = FeatureStore::padded(inputs + (i - 1) * s.block_size);
+      bytes += 2.0 * s.epochs * s.samples * (v.bf16 ? 2 * std::ceil(rows / 32) * 32 : sizeof(float) * rows);
+    }
+    const double floor_seconds = bytes / (bandwidth * 1e9);
+    report(("micarl_acrobot_n50_" + v.name + "_run_300_store_reads").c_str(), floor_seconds / 60, "min");
+    report(("micarl_acrobot_n50_" + v.name + "_store_reads_over_full_1M").c_str(), floor_seconds / full_run, "x");
+  }
 }
 
 void micarl() {
