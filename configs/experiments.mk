@@ -50,8 +50,9 @@ sweep_seed = 1
 # The E the paper's own configurations use: a grid cell at it is the paper's run when n and eta are.
 paper_e = 64
 
-# The ablation of --precision: bf16 against fp32 products (CONFIG against CONFIG-bf16).
-precision_configs = micarl-CartPole-v1-n10-eta0.1 micarl-Acrobot-v1-n50-eta1
+# The ablation of --precision: bf16 against fp32 products (CONFIG against CONFIG-bf16); with a fan-in, the delta
+# head's products only (the fan-in 50 runs of Acrobot, the fan-in that bench times).
+precision_configs = micarl-CartPole-v1-n10-eta0.1 micarl-Acrobot-v1-n50-eta1 micarl-Acrobot-v1-n50-eta1-fan50
 
 # The package's own choices against the authors', five seeds each (CONFIG:SUFFIX: CONFIG against
 # CONFIG-SUFFIX, the variant that makes the authors' choice). MountainCar first: its runs are the longest.
