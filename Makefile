@@ -64,7 +64,7 @@ help:
 	@echo "                   iteration, full cascade against --fan-in), figure-long (the longer runs),"
 	@echo "                   figure-authors (each seed of the authors' code against ours); BAND=ci shades the interval"
 	@echo "make sweep         the grid of Sec. 4 (120 runs, one seed each; cells that are runs of make runs copied), for claim C5"
-	@echo "make ablation-precision  bf16 against fp32 products (CartPole n10, Acrobot n50, 5 seeds each)"
+	@echo "make ablation-precision  bf16 against fp32 products (the registry's precision_configs, 5 seeds each)"
 	@echo "make ablations    the package's own choices against the authors' (--envs 1, --scale-states s, E = 65)"
 	@echo "make fan-in       the fixed fan-in cascade (--fan-in n and 4n) against the full one, each paper setting, 5 seeds"
 	@echo "make long-runs    3M steps (300 iterations) with the fan-in the registry's rule picked, 5 seeds (beyond the paper)"
