@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace micarl::kernels {
@@ -53,6 +54,18 @@ inline __mmask16 tail_mask(Index rows) { return static_cast<__mmask16>((1u << ro
 // it (a memory operand each time), which makes the kernels load-bound (28 loads for 24 FMAs
 // instead of 10).
 inline void in_register(__m512& v) { __asm__("" : "+v"(v)); }
+
+// Calls f(std::integral_constant<int, K>{}) with K = k, for 1 <= k <= N: a tile's width, known at
+// run time, as the compile-time parameter of the kernel template that f instantiates.
+template <int N, class F>
+inline void with_width(int k, F&& f) {
+  if constexpr (N > 1) {
+    if (k == N) return f(std::integral_constant<int, N>{});
+    return with_width<N - 1>(k, f);
+  } else {
+    f(std::integral_constant<int, 1>{});
+  }
+}
 
 // BB states x JB columns over rows [r0, r1); out[b*sb + j*sj] = (add ? out : 0) + sum.
 template <int BB, int JB>
@@ -93,14 +106,7 @@ inline void dot_tile(Index r0, Index r1, const float* const* x, const float* w, 
 template <int BB>
 inline void dot_tile_columns(int jb, Index r0, Index r1, const float* const* x, const float* w, Index ldw, float* out,
                              Index sb, Index sj, bool add, const float* const* prefetch) {
-  switch (jb) {
-    case 6: dot_tile<BB, 6>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 5: dot_tile<BB, 5>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 4: dot_tile<BB, 4>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 3: dot_tile<BB, 3>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 2: dot_tile<BB, 2>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    default: dot_tile<BB, 1>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-  }
+  with_width<kColumns>(jb, [&](auto j) { dot_tile<BB, decltype(j)::value>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); });
 }
 
 // The widths of the column tiles: as even as possible, at most kColumns (52 = 6*7 + 5*2, not
@@ -162,14 +168,9 @@ inline void outer_tile(Index r, int count_x, const float* const* x, const float*
 template <int RP, bool kAdam>
 inline void outer_tile_columns(int jb, Index r, int count_x, const float* const* x, const float* g, Index ldg,
                                float* out, Index ldo, const AdamStep* adam, float* m, float* v, bool prefetch) {
-  switch (jb) {
-    case 6: outer_tile<RP, 6, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-    case 5: outer_tile<RP, 5, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-    case 4: outer_tile<RP, 4, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-    case 3: outer_tile<RP, 3, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-    case 2: outer_tile<RP, 2, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-    default: outer_tile<RP, 1, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch); break;
-  }
+  with_width<kColumns>(jb, [&](auto j) {
+    outer_tile<RP, decltype(j)::value, kAdam>(r, count_x, x, g, ldg, out, ldo, adam, m, v, prefetch);
+  });
 }
 
 // Rows [r0, length) one at a time (fewer than 16 of them), with the same update.
@@ -275,31 +276,21 @@ inline void unit_tile(Index head, Index first, Index recent, const float* const*
   __m512 acc[BB][P];
   for (int i = 0; i < BB; ++i)
     for (int p = 0; p < P; ++p) acc[i][p] = _mm512_setzero_ps();
-  // The rows [0, head), then [first, first + recent), written out twice: a lambda capturing the
-  // accumulators, or in_register on the weights' packets, makes GCC keep them in memory (here the
-  // weights are better as the FMAs' memory operands, from the first-level cache).
-  const float* xr[BB];
-  for (int i = 0; i < BB; ++i) xr[i] = x[i];
+  // The rows [0, head), then [first, first + recent). (A lambda capturing the accumulators, or
+  // in_register on the weights' packets, makes GCC keep them in memory; here the weights are
+  // better as the FMAs' memory operands, from the first-level cache.)
   const float* w = wr;
-  for (Index r = 0; r < head; ++r, w += ldw) {
-    __m512 wv[P];
-    for (int p = 0; p < P; ++p) {
-      wv[p] = _mm512_loadu_ps(w + 16 * p);
-    }
-    for (int i = 0; i < BB; ++i) {
-      const __m512 xv = _mm512_set1_ps(xr[i][r]);
-      for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, wv[p], acc[i][p]);
-    }
-  }
-  for (int i = 0; i < BB; ++i) xr[i] = x[i] + first;
-  for (Index r = 0; r < recent; ++r, w += ldw) {
-    __m512 wv[P];
-    for (int p = 0; p < P; ++p) {
-      wv[p] = _mm512_loadu_ps(w + 16 * p);
-    }
-    for (int i = 0; i < BB; ++i) {
-      const __m512 xv = _mm512_set1_ps(xr[i][r]);
-      for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, wv[p], acc[i][p]);
+  for (int range = 0; range < 2; ++range) {
+    const Index from = range == 0 ? 0 : first, count = range == 0 ? head : recent;
+    const float* xr[BB];
+    for (int i = 0; i < BB; ++i) xr[i] = x[i] + from;
+    for (Index r = 0; r < count; ++r, w += ldw) {
+      __m512 wv[P];
+      for (int p = 0; p < P; ++p) wv[p] = _mm512_loadu_ps(w + 16 * p);
+      for (int i = 0; i < BB; ++i) {
+        const __m512 xv = _mm512_set1_ps(xr[i][r]);
+        for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, wv[p], acc[i][p]);
+      }
     }
   }
   for (int i = 0; i < BB; ++i)
@@ -401,14 +392,7 @@ inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* 
 template <int BB>
 inline void dot_tile_bf16_columns(int jb, Index r0, Index r1, const bf16* const* x, const bf16* w, Index ldw,
                                   float* out, Index sb, Index sj, bool add, const bf16* const* prefetch) {
-  switch (jb) {
-    case 6: dot_tile_bf16<BB, 6>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 5: dot_tile_bf16<BB, 5>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 4: dot_tile_bf16<BB, 4>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 3: dot_tile_bf16<BB, 3>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    case 2: dot_tile_bf16<BB, 2>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-    default: dot_tile_bf16<BB, 1>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); break;
-  }
+  with_width<kColumns>(jb, [&](auto j) { dot_tile_bf16<BB, decltype(j)::value>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); });
 }
 
 // RV registers of 32 rows (RV = 1 or 2) x JB columns, summed over the pairs of states.
@@ -462,14 +446,9 @@ template <int RV, bool kAdam>
 inline void outer_tile_bf16_columns(int jb, Index r, Index length, int count_pairs, const bf16* const* x2,
                                     const std::uint32_t* pairs, Index ldp, float* out, Index ldo, const AdamStep* adam,
                                     float* m, float* v, bf16* pb, Index ldb, bool prefetch) {
-  switch (jb) {
-    case 6: outer_tile_bf16<RV, 6, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-    case 5: outer_tile_bf16<RV, 5, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-    case 4: outer_tile_bf16<RV, 4, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-    case 3: outer_tile_bf16<RV, 3, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-    case 2: outer_tile_bf16<RV, 2, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-    default: outer_tile_bf16<RV, 1, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch); break;
-  }
+  with_width<kColumns>(jb, [&](auto j) {
+    outer_tile_bf16<RV, decltype(j)::value, kAdam>(r, length, count_pairs, x2, pairs, ldp, out, ldo, adam, m, v, pb, ldb, prefetch);
+  });
 }
 
 template <bool kAdam>
