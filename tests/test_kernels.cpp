@@ -67,6 +67,28 @@ TEST_CASE("dot_products: out[b, j] = <x_b, w_j> within float rounding of the dou
   }
 }
 
+TEST_CASE("dot_products: one to three columns (a fan-in's delta head) give, bit for bit, the sums of a wider product") {
+  // Each sum must not depend on the columns computed beside it (the AVX-512 kernels take up to
+  // three in their own tiles, with more states per tile): against the first columns of five.
+  Rng rng(105);
+  for (const int length : {15, 33, 1023, 1500, 4961})
+    for (const int states : {1, 5, 6, 7, 9, 13, 64}) {
+      CAPTURE(length);
+      CAPTURE(states);
+      const Eigen::MatrixXf x = random_matrix(length, states, rng), w = random_matrix(length, 5, rng);
+      const auto px = column_pointers(x);
+      Eigen::MatrixXf wide(states, 5);
+      kernels::dot_products<float>(length, states, px.data(), 5, w.data(), length, wide.data(), 1, states, true);
+      for (const int columns : {1, 2, 3})
+        for (const bool prefetch : {true, false}) {
+          Eigen::MatrixXf narrow = Eigen::MatrixXf::Constant(states, columns, -7);
+          kernels::dot_products<float>(length, states, px.data(), columns, w.data(), length, narrow.data(), 1, states,
+                                       prefetch);
+          CHECK((narrow.array() == wide.leftCols(columns).array()).all());
+        }
+    }
+}
+
 TEST_CASE("outer_products: out[:, j] = sum_b g[b, j] x_b within float rounding of the double product") {
   Rng rng(102);
   for (const Shape& s : kShapes) {

@@ -95,6 +95,24 @@ TEST_CASE("dot_products_bf16: float sums of the bf16 inputs, any shape") {
   }
 }
 
+TEST_CASE("dot_products_bf16: one to three columns (a fan-in's delta head) give, bit for bit, the sums of a wider product") {
+  Rng rng(206);
+  for (const int length : {31, 33, 2047, 3000, 4961})
+    for (const int states : {1, 5, 6, 7, 9, 13, 64}) {
+      CAPTURE(length);
+      CAPTURE(states);
+      const Bf16Matrix x(length, states, rng), w(length, 5, rng);
+      const auto px = x.pointers();
+      Eigen::MatrixXf wide(states, 5);
+      kernels::dot_products_bf16(length, states, px.data(), 5, w.data.data(), w.stride, wide.data(), 1, states);
+      for (const int columns : {1, 2, 3}) {
+        Eigen::MatrixXf narrow = Eigen::MatrixXf::Constant(states, columns, -7);
+        kernels::dot_products_bf16(length, states, px.data(), columns, w.data.data(), w.stride, narrow.data(), 1, states);
+        CHECK((narrow.array() == wide.leftCols(columns).array()).all());
+      }
+    }
+}
+
 TEST_CASE("outer_products_bf16: float sums over the states (odd counts too) of bf16 inputs") {
   Rng rng(203);
   for (const Shape& s : {Shape{16, 1, 1}, Shape{32, 3, 5}, Shape{48, 4, 6}, Shape{64, 5, 7}, Shape{80, 64, 52},

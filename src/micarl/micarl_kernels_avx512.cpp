@@ -118,6 +118,73 @@ inline int tile_width(int count, int first) {
   return index < wider ? base + 1 : base;
 }
 
+// Narrow products (count_w <= kNarrow weight columns: a fan-in's delta head, A columns over every
+// feature, read from memory): each state's whole column in one pass, nothing read twice. The few
+// accumulators per state leave registers for more states per tile (8 for one or two columns, 6
+// for three), each state's packet is loaded into a register once, and each state prefetches its
+// own column kAheadBytes ahead. Every sum is dot_tile's (the same packets in the same order, the
+// same reduction): the tile's width only groups the states. Op: the element type's loads and
+// multiply-add (FloatOps below; Bf16Ops with the bf16 kernels).
+constexpr int kNarrow = 3;
+constexpr Index kAheadBytes = 2048;
+
+template <class Op, int BB, int JB>
+inline void narrow_tile(Index length, const typename Op::T* const* x, const typename Op::T* w, Index ldw, float* out,
+                        Index sb, Index sj, bool prefetch) {
+  using V = typename Op::V;
+  constexpr Index lanes = Op::kValues, ahead = kAheadBytes / sizeof(typename Op::T);
+  __m512 acc[BB][JB];
+  for (int i = 0; i < BB; ++i)
+    for (int j = 0; j < JB; ++j) acc[i][j] = _mm512_setzero_ps();
+  Index r = 0;
+  for (; r + lanes <= length; r += lanes) {
+    V xv[BB];
+    for (int i = 0; i < BB; ++i) {
+      xv[i] = Op::load(x[i] + r);
+      Op::keep(xv[i]);
+    }
+    if (prefetch)
+      for (int i = 0; i < BB; ++i) _mm_prefetch(reinterpret_cast<const char*>(x[i] + r + ahead), _MM_HINT_T0);
+    for (int j = 0; j < JB; ++j) {
+      V wv = Op::load(w + j * ldw + r);
+      Op::keep(wv);
+      for (int i = 0; i < BB; ++i) acc[i][j] = Op::madd(acc[i][j], xv[i], wv);
+    }
+  }
+  if (r < length) {  // the last rows: a masked register (the other lanes read as zero)
+    V xv[BB];
+    for (int i = 0; i < BB; ++i) xv[i] = Op::load_first(x[i] + r, length - r);
+    for (int j = 0; j < JB; ++j) {
+      const V wv = Op::load_first(w + j * ldw + r, length - r);
+      for (int i = 0; i < BB; ++i) acc[i][j] = Op::madd(acc[i][j], xv[i], wv);
+    }
+  }
+  for (int i = 0; i < BB; ++i)
+    for (int j = 0; j < JB; ++j) out[i * sb + j * sj] = _mm512_reduce_add_ps(acc[i][j]);
+}
+
+template <class Op>
+void narrow_products(Index length, int count_x, const typename Op::T* const* x, int count_w, const typename Op::T* w,
+                     Index ldw, float* out, Index sb, Index sj, bool prefetch) {
+  const int per_tile = count_w <= 2 ? 8 : 6;
+  with_width<kNarrow>(count_w, [&](auto jt) {
+    for (int b = 0; b < count_x; b += per_tile)
+      with_width<8>(std::min(per_tile, count_x - b), [&](auto bt) {
+        narrow_tile<Op, decltype(bt)::value, decltype(jt)::value>(length, x + b, w, ldw, out + b * sb, sb, sj, prefetch);
+      });
+  });
+}
+
+struct FloatOps {
+  using T = float;
+  using V = __m512;
+  static constexpr Index kValues = 16;
+  static V load(const float* p) { return _mm512_loadu_ps(p); }
+  static V load_first(const float* p, Index count) { return _mm512_maskz_loadu_ps(tail_mask(count), p); }
+  static void keep(V& v) { in_register(v); }
+  static __m512 madd(__m512 acc, V x, V w) { return _mm512_fmadd_ps(x, w, acc); }
+};
+
 // The fused update of AdamStep (adam.hpp), on one packet.
 inline __m512 adam_packet(const AdamStep& c, __m512 g, float* p, float* m, float* v) {
   const __m512 b1 = _mm512_set1_ps(c.b1), b2 = _mm512_set1_ps(c.b2);
@@ -225,10 +292,12 @@ void dot_products<float>(Index length, int count_x, const float* const* x, int c
       for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
     return;
   }
+  // A fan-in's delta head (no stored run has such a product on these kernels: the full cascade's
+  // have n + A >= 12 columns).
+  if (count_w <= kNarrow) return narrow_products<FloatOps>(length, count_x, x, count_w, w, ldw, out, sb, sj, prefetch);
   // Rows in chunks, so that a chunk of every state stays in cache while each column tile reads it;
-  // with a single tile (count_w <= kColumns: a fan-in's delta head, A columns) nothing is read
-  // twice, and each state streams its whole column at once. (No stored run has such a product
-  // on these kernels: the full cascade's have n + A >= 12 columns.)
+  // with a single tile (count_w <= kColumns) nothing is read twice, and each state streams its
+  // whole column at once.
   const Index chunk = count_w <= kColumns ? length : kRows;
   for (Index r0 = 0; r0 < length; r0 += chunk) {
     const Index r1 = std::min(length, r0 + chunk);
@@ -353,6 +422,18 @@ constexpr Index kRowsBf16 = 2048;  // rows per chunk (4 KB of each column, as fo
 
 inline __m512bh as_bh(__m512i v) { return reinterpret_cast<__m512bh&>(v); }
 inline void in_register(__m512i& v) { __asm__("" : "+v"(v)); }
+
+struct Bf16Ops {  // for narrow_products: 32 bf16 values per register, pairs summed by VDPBF16PS
+  using T = bf16;
+  using V = __m512i;
+  static constexpr Index kValues = 32;
+  static V load(const bf16* p) { return _mm512_loadu_si512(p); }
+  static V load_first(const bf16* p, Index count) {
+    return _mm512_maskz_loadu_epi16(static_cast<__mmask32>((std::uint64_t(1) << count) - 1), p);
+  }
+  static void keep(V& v) { in_register(v); }
+  static __m512 madd(__m512 acc, V x, V w) { return _mm512_dpbf16_ps(acc, as_bh(x), as_bh(w)); }
+};
 
 template <int BB, int JB>
 inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* w, Index ldw, float* out, Index sb,
@@ -500,6 +581,7 @@ void dot_products_bf16(Index length, int count_x, const bf16* const* x, int coun
       for (int j = 0; j < count_w; ++j) out[b * sb + j * sj] = 0;
     return;
   }
+  if (count_w <= kNarrow) return narrow_products<Bf16Ops>(length, count_x, x, count_w, w, ldw, out, sb, sj, true);
   const Index chunk = count_w <= kColumns ? length : kRowsBf16;  // one column tile: see dot_products
   for (Index r0 = 0; r0 < length; r0 += chunk) {
     const Index r1 = std::min(length, r0 + chunk);
