@@ -174,6 +174,40 @@ TEST_CASE("unit_products: a fan-in block's two row ranges against its units, wit
 }
 #endif
 
+#ifdef MICARL_AVX512_KERNELS
+TEST_CASE("unit_outer_products: a fan-in block's weight gradient is outer_products' on each range, bit for bit") {
+  struct UnitShape { int head, first, recent, states, units; };
+  Rng rng(98);
+  for (const UnitShape u : {UnitShape{6, 6, 0, 5, 50}, UnitShape{6, 106, 50, 64, 50}, UnitShape{4, 14, 10, 7, 10},
+                            UnitShape{3, 40, 37, 9, 70}, UnitShape{2, 2, 1, 1, 1}, UnitShape{5, 9, 200, 64, 16}}) {
+    CAPTURE(u.units);
+    CAPTURE(u.recent);
+    const int d = u.head + u.recent, length = u.first + u.recent;
+    const Eigen::MatrixXf x = random_matrix(length, u.states, rng), g = random_matrix(u.states, u.units, rng);
+    const auto px = column_pointers(x);
+    const Eigen::Index ldg = (u.units + 15) / 16 * 16;
+    Eigen::MatrixXf gt = Eigen::MatrixXf::Zero(ldg, u.states);  // state after state
+    gt.topRows(u.units) = g.transpose();
+    const Eigen::Index ldo = d + 3;
+    Eigen::MatrixXf out = Eigen::MatrixXf::Constant(ldo, u.units, 7), expected = out;
+    kernels::unit_outer_products(u.head, u.first, u.recent, u.states, px.data(), u.units, gt.data(), ldg, out.data(), ldo);
+    // The reference: outer_products on the input rows, then on the recent rows read at their offset.
+    kernels::outer_products<float>(u.head, u.states, px.data(), u.units, g.data(), u.states, expected.data(), ldo);
+    std::vector<const float*> shifted(px);
+    for (auto& p : shifted) p += u.first;
+    if (u.recent > 0)
+      kernels::outer_products<float>(u.recent, u.states, shifted.data(), u.units, g.data(), u.states,
+                                     expected.data() + u.head, ldo);
+    CHECK((out.array() == expected.array()).all());  // the padding rows [d, ldo) untouched in both
+    float sequential = 0;  // the first weight's sum over the states, in order
+    for (int b = 0; b < u.states; ++b) sequential = std::fma(x(0, b), g(b, 0), sequential);
+    CHECK(out(0, 0) == sequential);
+    const Eigen::MatrixXd exact = x.cast<double>().topRows(u.head) * g.cast<double>();
+    CHECK((out.topRows(u.head).cast<double>() - exact).cwiseAbs().maxCoeff() < 1e-5 * u.states);
+  }
+}
+#endif
+
 TEST_CASE("DeltaModel::train_step equals loss_and_gradient then Adam::step, bit for bit") {
   Rng rng(104);
   // The full cascade's block, and a fan-in block (--fan-in: two input ranges, tests/test_fan_in.cpp).
@@ -190,15 +224,31 @@ TEST_CASE("DeltaModel::train_step equals loss_and_gradient then Adam::step, bit 
     std::vector<int> a(batch);
     Eigen::VectorXf t(batch);
     for (int j = 0; j < batch; ++j) a[j] = rng.uniform_int(actions), t[j] = static_cast<float>(rng.uniform(-1, 1));
-    Adam adam(theta.size()), adam_plain(theta.size());
+    // A fan-in block's inputs gathered (FeatureStore::gather_rows: what the iteration passes),
+    // read there instead of in place: the same sums.
+    Eigen::MatrixXf gathered(inputs.size(), batch);
+    gathered.topRows(inputs.head) = x.topRows(inputs.head);
+    gathered.bottomRows(inputs.recent) = x.middleRows(inputs.recent_first, inputs.recent);
+    const auto pg = column_pointers(gathered);
+    const float* const* xb = inputs.size() < d ? pg.data() : nullptr;
+    Eigen::VectorXf theta_gathered = theta;
+    Adam adam(theta.size()), adam_plain(theta.size()), adam_gathered(theta.size());
     for (int step = 0; step < 3; ++step) {
       const float loss = model.train_step(theta.data(), px.data(), batch, a.data(), t.data(), grad.data(), adam);
       const float loss_plain =
           model.loss_and_gradient(theta_plain.data(), px.data(), batch, a.data(), t.data(), grad_plain.data());
       adam_plain.step(theta_plain, grad_plain);
       CHECK(loss == loss_plain);
+      CHECK(model.train_step(theta_gathered.data(), px.data(), batch, a.data(), t.data(), grad.data(), adam_gathered, xb) == loss);
     }
     CHECK((theta.array() == theta_plain.array()).all());
+    CHECK((theta_gathered.array() == theta.array()).all());
+    if (xb) {  // and the values
+      Eigen::MatrixXf in_place(actions, batch), from_gathered(actions, batch);
+      model.values(theta.data(), px.data(), batch, in_place);
+      model.values(theta.data(), px.data(), batch, from_gathered, xb);
+      CHECK((in_place.array() == from_gathered.array()).all());
+    }
   }
 }
 

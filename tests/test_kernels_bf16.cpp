@@ -269,6 +269,21 @@ TEST_CASE("bf16 with a fan-in: the delta head's products on the rounded store an
   CHECK((stepped.array() != theta.array()).any());
   model.values_bf16(stepped.data(), px.data(), pxh.data(), batch, out);
   CHECK((out.cast<double>() - forward(stepped.cast<double>(), xd, xr, true).delta).cwiseAbs().maxCoeff() < tolerance);
+
+  // The block's inputs gathered (FeatureStore::gather_rows), as the iteration passes them: the
+  // same step and the same values, bit for bit.
+  Eigen::MatrixXf gathered = xd(rows, Eigen::all).cast<float>();
+  std::vector<const float*> pg(batch);
+  for (int j = 0; j < batch; ++j) pg[j] = gathered.col(j).data();
+  model.round_weights(theta.data());
+  Adam adam_gathered(theta.size());
+  Eigen::VectorXf stepped_gathered = theta;
+  CHECK(model.train_step_bf16(stepped_gathered.data(), px.data(), pxh.data(), batch, a.data(), targets.data(),
+                              grad.data(), adam_gathered, pg.data()) == step_loss);
+  CHECK((stepped_gathered.array() == stepped.array()).all());
+  Eigen::MatrixXf out_gathered(actions, batch);
+  model.values_bf16(stepped.data(), px.data(), pxh.data(), batch, out_gathered, pg.data());
+  CHECK((out_gathered.array() == out.array()).all());
 }
 
 TEST_CASE("bf16 with a fan-in: an iteration learns as fp32's does, and a fan-in of every unit is the full cascade's bf16, bit for bit") {

@@ -15,7 +15,8 @@
 // With a fan-in (BlockInputs: the block reads rows [0, head) and [recent_first, recent_first +
 // recent) of X only, d_b = head + recent of them), W_b^T is d_b x n and the layout is
 //   [ W_b^T (d_b x n) | W_do^T (d x A) | b_b (n) | W_dn (A x n) | b_d (A) ],
-// which for d_b = d is F's: the block's products read its two ranges in place, the head's all d.
+// which for d_b = d is F's: the block's products read its two ranges in place (or, with the
+// AVX-512 kernels, the same rows gathered: BlockColumns), the head's all d.
 //
 // A template so that the tests can check the analytic gradient in double precision.
 #pragma once
@@ -85,7 +86,7 @@ class DeltaModel {
     if (in_place()) {
       columns_.resize(m);
       for (Eigen::Index c = 0; c < m; ++c) columns_[c] = x.data() + c * x.outerStride();
-      forward_products(theta, columns_.data(), static_cast<int>(m));
+      forward_products(theta, columns_.data(), static_cast<int>(m), nullptr);
     } else {
       forward_products(theta, x);
     }
@@ -93,13 +94,20 @@ class DeltaModel {
     out = z_.rightCols(a_).transpose();
     if (hidden) *hidden = z_.leftCols(n_).transpose();
   }
+  // The same on the columns x[0..m) in place (in_place() only); xb: see BlockColumns.
+  void values(const Scalar* theta, const Scalar* const* x, int m, Eigen::Ref<Matrix> out, const Scalar* const* xb = nullptr) {
+    if (!in_place()) throw std::logic_error("DeltaModel::values: these products do not read the columns in place");
+    forward_products(theta, x, m, xb);
+    forward_heads(theta);
+    out = z_.rightCols(a_).transpose();
+  }
 
   // Eq. 4 on a minibatch: mean_j (delta(s_j, a_j) - T_j)^2, and its gradient with respect to
   // every trainable parameter into grad (same layout as theta). The states' old features are
   // the columns x[0..b) (d values each).
   Scalar loss_and_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
                            const Scalar* targets, Scalar* grad) {
-    const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
+    const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad, nullptr);
     // One product X G for the weights of F = [W_b; W_do]^T (a fan-in block: one per input range
     // for W_b, one over every row for W_do).
     if (use_kernels() && reads_all()) {
@@ -123,25 +131,25 @@ class DeltaModel {
   // With the AVX-512 kernels the gradient of F (all but a few hundred of the parameters) goes
   // straight from the product's registers into Adam's update, never through memory; the result
   // is the same bit for bit as loss_and_gradient followed by adam.step (tests/test_kernels.cpp).
+  // xb: the block's input rows of the same states, gathered (BlockColumns), or null.
   Scalar train_step(Scalar* theta, const Scalar* const* x, int b, const int* actions, const Scalar* targets,
-                    Scalar* grad, Adam& adam) {
+                    Scalar* grad, Adam& adam, const Scalar* const* xb = nullptr) {
 #ifdef MICARL_AVX512_KERNELS
     if constexpr (std::is_same_v<Scalar, float>) {
-      const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad);
+      const Scalar loss = forward_and_head_gradient(theta, x, b, actions, targets, grad, xb);
       const AdamStep step = adam.begin_step();
       float* const m = adam.first_moment_data();
       float* const v = adam.second_moment_data();
       if (reads_all()) {
         kernels::outer_products_adam(d_, b, x, n_ + a_, g_.data(), b, step, theta, m, v, d_);
-      } else {  // a fan-in block: its two input ranges, then the head's rows, as loss_and_gradient
-        kernels::outer_products_adam(in_.head, b, x, n_, g_.data(), b, step, theta, m, v, db_);
-        if (in_.recent > 0)
-          kernels::outer_products_adam(in_.recent, b, shifted(x, b), n_, g_.data(), b, step, theta + in_.head,
-                                       m + in_.head, v + in_.head, db_);
+        adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
+      } else {  // a fan-in block: its gradient into grad, the head's rows fused, then Adam on the rest
+        block_gradient(x, xb, b, grad);
         const Eigen::Index o = off_do();
         kernels::outer_products_adam(d_, b, x, a_, g_.data() + Eigen::Index(n_) * b, b, step, theta + o, m + o, v + o, d_);
+        adam.update(step, theta, grad, 0, o);
+        adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
       }
-      adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
       return loss;
     }
 #endif
@@ -176,10 +184,11 @@ class DeltaModel {
     for (int j = 0; j < columns_bf16(); ++j) to_bf16(first + Eigen::Index(j) * d_, f_bf16_.data() + j * rows, d_);
   }
   // delta(s, .) (A x m) of the states x[0..m) (their float columns x, bf16 columns xh).
-  void values_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m, Eigen::Ref<Matrix> out) {
+  void values_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m, Eigen::Ref<Matrix> out,
+                   const Scalar* const* xb = nullptr) {
     static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
 #ifdef MICARL_BF16_KERNELS
-    forward_products_bf16(theta, x, xh, m);
+    forward_products_bf16(theta, x, xh, m, xb);
     forward_heads(theta);
     out = z_.rightCols(a_).transpose();
 #else
@@ -188,26 +197,25 @@ class DeltaModel {
   }
   // train_step with bf16 products; f_bf16_ follows theta.
   Scalar train_step_bf16(Scalar* theta, const Scalar* const* x, const bf16* const* xh, int b, const int* actions,
-                         const Scalar* targets, Scalar* grad, Adam& adam) {
+                         const Scalar* targets, Scalar* grad, Adam& adam, const Scalar* const* xb = nullptr) {
     static_assert(std::is_same_v<Scalar, float>, "bf16 products are float");
 #ifdef MICARL_BF16_KERNELS
-    forward_products_bf16(theta, x, xh, b);
+    forward_products_bf16(theta, x, xh, b, xb);
     const Scalar loss = head_gradient(theta, b, actions, targets, grad);
     const AdamStep step = adam.begin_step();
     float* const m = adam.first_moment_data();
     float* const v = adam.second_moment_data();
     if (reads_all()) {
       kernels::outer_products_adam_bf16(d_, b, xh, n_ + a_, g_.data(), b, step, theta, m, v, d_, f_bf16_.data(), rows_bf16());
-    } else {  // the block's two input ranges in float, as train_step; the head's rows in bf16
-      kernels::outer_products_adam(in_.head, b, x, n_, g_.data(), b, step, theta, m, v, db_);
-      if (in_.recent > 0)
-        kernels::outer_products_adam(in_.recent, b, shifted(x, b), n_, g_.data(), b, step, theta + in_.head,
-                                     m + in_.head, v + in_.head, db_);
+      adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
+    } else {  // the block's gradient in float, as train_step; the head's rows in bf16
+      block_gradient(x, xb, b, grad);
       const Eigen::Index o = off_do();
       kernels::outer_products_adam_bf16(d_, b, xh, a_, g_.data() + Eigen::Index(n_) * b, b, step, theta + o, m + o,
                                         v + o, d_, f_bf16_.data(), rows_bf16());
+      adam.update(step, theta, grad, 0, o);
+      adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
     }
-    adam.update(step, theta, grad, off_bb(), parameter_count() - off_bb());
     return loss;
 #else
     throw std::logic_error("this binary has no bf16 kernels");
@@ -236,10 +244,10 @@ class DeltaModel {
   // The forward pass on a minibatch and the backward pass down to G = dL/dZ (g_, B x (n+A)):
   // the loss, and the gradients of b_b, W_dn and b_d into grad. F's gradient is X G.
   Scalar forward_and_head_gradient(const Scalar* theta, const Scalar* const* x, int b, const int* actions,
-                                   const Scalar* targets, Scalar* grad) {
+                                   const Scalar* targets, Scalar* grad, const Scalar* const* xb) {
     // Forward: one product X^T F gives the block's pre-activations and W_do phi_{i-1}.
     if (in_place()) {
-      forward_products(theta, x, b);
+      forward_products(theta, x, b, xb);
     } else {
       x_.resize(d_, b);
       for (int j = 0; j < b; ++j) x_.col(j) = Eigen::Map<const Vector>(x[j], d_);
@@ -249,19 +257,19 @@ class DeltaModel {
   }
 
   // z_ (m x (n+A)) = X^T F by the kernels, on the columns x[0..m) in place (prefetching them).
-  void forward_products(const Scalar* theta, const Scalar* const* x, int m) {
+  void forward_products(const Scalar* theta, const Scalar* const* x, int m, const Scalar* const* xb) {
     z_.resize(m, n_ + a_);
     if (reads_all()) {
       kernels::dot_products<Scalar>(d_, m, x, n_ + a_, theta, d_, z_.data(), 1, m, true);
       return;
     }
     // A fan-in block: its own rows, then the head over every row.
-    block_products(theta, x, m);
+    block_products(theta, x, xb, m);
     kernels::dot_products<Scalar>(d_, m, x, a_, theta + off_do(), d_, z_.data() + Eigen::Index(n_) * m, 1, m, true);
   }
   // A fan-in block's pre-activations into z_'s first n columns: its input rows, plus its recent
   // rows (read at their offset).
-  void block_products(const Scalar* theta, const Scalar* const* x, int m) {
+  void block_products(const Scalar* theta, const Scalar* const* x, const Scalar* const* xb, int m) {
 #ifdef MICARL_AVX512_KERNELS
     if constexpr (std::is_same_v<Scalar, float>) {
       // The units along the lanes (kernels::unit_products): W_b row after row, the states' sums
@@ -270,7 +278,8 @@ class DeltaModel {
       rows_.setZero(ldw, db_);
       rows_.topRows(n_) = block_weights_t(theta).transpose();
       units_.resize(ldw, m);
-      kernels::unit_products(in_.head, in_.recent_first, in_.recent, m, x, n_, rows_.data(), ldw, units_.data(), ldw, 1);
+      const BlockColumns c = block_columns(x, xb);
+      kernels::unit_products(c.head, c.first, c.recent, m, c.x, n_, rows_.data(), ldw, units_.data(), ldw, 1);
       z_.leftCols(n_) = units_.topRows(n_).transpose();
       return;
     }
@@ -282,16 +291,39 @@ class DeltaModel {
       z_.leftCols(n_) += recent_;
     }
   }
+#ifdef MICARL_AVX512_KERNELS
+  // A fan-in block's weight gradient W_b^T (d_b x n) into grad's first d_b n places, from G's first n
+  // columns: the units along the lanes (kernels::unit_outer_products), the same sums as
+  // loss_and_gradient's outer_products over the two ranges.
+  void block_gradient(const Scalar* const* x, const Scalar* const* xb, int b, Scalar* grad) {
+    const Eigen::Index ldg = (n_ + 15) / 16 * 16;
+    units_.setZero(ldg, b);
+    units_.topRows(n_) = g_.leftCols(n_).transpose();  // state after state
+    const BlockColumns c = block_columns(x, xb);
+    kernels::unit_outer_products(c.head, c.first, c.recent, b, c.x, n_, units_.data(), ldg, grad, db_);
+  }
+  // Where the unit kernels read a fan-in block's inputs: the states' columns x (rows [0, head) and
+  // [recent_first, recent_first + recent)), or the same rows gathered, d_b of them in a row, in xb.
+  // Each of the kernels' sums runs over the same values in the same order either way.
+  struct BlockColumns {
+    const Scalar* const* x;
+    Eigen::Index head, first, recent;
+  };
+  BlockColumns block_columns(const Scalar* const* x, const Scalar* const* xb) const {
+    return xb ? BlockColumns{xb, db_, db_, 0} : BlockColumns{x, in_.head, in_.recent_first, in_.recent};
+  }
+#endif
 #ifdef MICARL_BF16_KERNELS
   // z_ (m x (n+A)) with bf16 products: X^T F on the bf16 columns (the full cascade), or a fan-in
   // block's rows on the float columns and the delta head's on the bf16 ones.
-  void forward_products_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m) {
+  void forward_products_bf16(const Scalar* theta, const Scalar* const* x, const bf16* const* xh, int m,
+                             const Scalar* const* xb) {
     z_.resize(m, n_ + a_);
     if (reads_all()) {
       kernels::dot_products_bf16(d_, m, xh, n_ + a_, f_bf16_.data(), rows_bf16(), z_.data(), 1, m);
       return;
     }
-    block_products(theta, x, m);
+    block_products(theta, x, xb, m);
     kernels::dot_products_bf16(d_, m, xh, a_, f_bf16_.data(), rows_bf16(), z_.data() + Eigen::Index(n_) * m, 1, m);
   }
 #endif

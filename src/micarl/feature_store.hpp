@@ -67,11 +67,26 @@ class FeatureStore {
   }
   const bf16* column_bf16(Eigen::Index c) const { return halves_.data() + c * rows_bf16_; }
 
+  // --fan-in: rows [0, head) and [first, first + recent) of the first `count` columns, gathered
+  // into columns of head + recent values (a few dozen: the trained block's inputs, which all its
+  // products read, in a few MB instead of scattered over the store's).
+  void gather_rows(Eigen::Index head, Eigen::Index first, Eigen::Index recent, Eigen::Index count) {
+    rows_gathered_ = head + recent;
+    gathered_.resize(rows_gathered_, count);
+    for (Eigen::Index c = 0; c < count; ++c) {
+      gathered_.col(c).head(head) = Eigen::Map<const Eigen::VectorXf>(column(c), head);
+      gathered_.col(c).tail(recent) = Eigen::Map<const Eigen::VectorXf>(column(c) + first, recent);
+    }
+  }
+  const float* gathered_column(Eigen::Index c) const { return gathered_.data() + c * rows_gathered_; }
+
  private:
   HugePageBuffer<float> floats_;
   Eigen::Index rows_ = 0, columns_ = 0;
   HugePageBuffer<bf16> halves_;
   Eigen::Index rows_bf16_ = 0;
+  Eigen::MatrixXf gathered_;
+  Eigen::Index rows_gathered_ = 0;
 };
 
 }  // namespace micarl

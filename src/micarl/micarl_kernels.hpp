@@ -181,6 +181,13 @@ void outer_products_adam(Eigen::Index length, int count_x, const float* const* x
 // count_w; zero past count_w).
 void unit_products(Eigen::Index head, Eigen::Index first, Eigen::Index recent, int count_x, const float* const* x,
                    int count_w, const float* wr, Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj);
+// The gradient of those weights, the units along the lanes: out[r + j*ldo] = sum_b x[b][row_r]
+// gt[b*ldg + j], j < count_g, r counting the rows as above, each sum taken over the states in
+// order (so bit for bit outer_products on each range). gt holds the gradient state after state
+// (ldg: a multiple of 16, at least count_g; zero past count_g).
+void unit_outer_products(Eigen::Index head, Eigen::Index first, Eigen::Index recent, int count_x,
+                         const float* const* x, int count_g, const float* gt, Eigen::Index ldg, float* out,
+                         Eigen::Index ldo);
 #else
 constexpr bool kHandKernels = false;
 #endif

@@ -407,6 +407,58 @@ void unit_products(Index head, Index first, Index recent, int count_x, const flo
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// unit_outer_products: a fan-in block's weight gradient with the units along the lanes, RB rows
+// x P packets of 16 units: per state, P packets of its gradient against one broadcast of its
+// value in each of the RB rows; the states in order, so each sum is the sequential one.
+namespace {
+
+template <int RB, int P>
+inline void unit_outer_tile(const Index* rows, int count_x, const float* const* x, int units, const float* gt,
+                            Index ldg, float* out, Index ldo) {
+  __m512 acc[RB][P];
+  for (int i = 0; i < RB; ++i)
+    for (int p = 0; p < P; ++p) acc[i][p] = _mm512_setzero_ps();
+  for (int b = 0; b < count_x; ++b, gt += ldg) {
+    __m512 gv[P];
+    for (int p = 0; p < P; ++p) gv[p] = _mm512_loadu_ps(gt + 16 * p);
+    for (int i = 0; i < RB; ++i) {
+      const __m512 xv = _mm512_set1_ps(x[b][rows[i]]);
+      for (int p = 0; p < P; ++p) acc[i][p] = _mm512_fmadd_ps(xv, gv[p], acc[i][p]);
+    }
+  }
+  for (int i = 0; i < RB; ++i)
+    for (int p = 0; p < P; ++p) {
+      const int from = 16 * p, count = std::min(16, units - from);
+      if (count <= 0) continue;  // (not break: the loops must unroll)
+      alignas(64) float lanes[16];
+      _mm512_store_ps(lanes, acc[i][p]);
+      for (int j = 0; j < count; ++j) out[i + (from + j) * ldo] = lanes[j];
+    }
+}
+
+}  // namespace
+
+void unit_outer_products(Index head, Index first, Index recent, int count_x, const float* const* x, int count_g,
+                         const float* gt, Index ldg, float* out, Index ldo) {
+  constexpr int kRowsPerTile = 4;
+  const Index length = head + recent;
+  Index rows[kRowsPerTile];
+  for (int j = 0; j < count_g; j += 64) {  // up to 4 packets (64 units) per pass, as unit_products
+    const int units = std::min(64, count_g - j), packets = (units + 15) / 16;
+    for (Index r = 0; r < length; r += kRowsPerTile) {
+      const int rb = static_cast<int>(std::min<Index>(kRowsPerTile, length - r));
+      for (int i = 0; i < rb; ++i) rows[i] = r + i < head ? r + i : first + (r + i - head);  // x's row of r + i
+      with_width<kRowsPerTile>(rb, [&](auto rt) {
+        with_width<4>(packets, [&](auto pt) {
+          unit_outer_tile<decltype(rt)::value, decltype(pt)::value>(rows, count_x, x, units, gt + j, ldg,
+                                                                   out + r + j * ldo, ldo);
+        });
+      });
+    }
+  }
+}
+
 #ifdef MICARL_BF16_KERNELS
 // ---------------------------------------------------------------------------------------------
 // bf16 inputs, float accumulation: VDPBF16PS adds, in each of its 16 float lanes, the products of

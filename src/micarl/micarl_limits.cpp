@@ -24,18 +24,20 @@ double micarl_memory_bytes(const MicaRLSettings& s, int input_size, int actions)
   double frozen = n * (blocks * input_size + n * blocks * (blocks - 1) / 2);  // block k reads input + k n
   const double heads = 2 * a * features;
   double trainable = 4 * (rows * (n + a) + n + a * n + a);  // parameters, gradient, Adam's m and v
+  double gathered = 0;
   if (s.fan_in != CascadeQNetwork::kAllUnits) {
     // --fan-in m: block k reads input + min(m, k n) features; the last block's weights too.
     frozen = 0;
     for (int k = 0; k < s.iterations; ++k) frozen += n * (input_size + std::min<double>(s.fan_in, k * n));
     const double reads = input_size + std::min<double>(s.fan_in, (blocks - 1) * n);
     trainable = 4 * (reads * n + rows * a + n + a * n + a);
+    gathered = reads * columns;  // the block's input rows of every state, gathered (FeatureStore::gather_rows)
   }
   const double per_state = 3 * a * columns + columns * n;         // sum head, Q, delta; the new block's inputs
   // --precision bf16: the store's bf16 copy (rows padded to 32) and F's (a fan-in: W_do's), at 2 bytes a value.
   const double rounded = s.fan_in == CascadeQNetwork::kAllUnits ? n + a : a;
   const double bf16_copies = s.bf16 ? 2 * (std::ceil(features / 32) * 32 * (columns + rounded)) : 0;
-  return 4 * (store + frozen + heads + trainable + per_state) + bf16_copies;  // floats, then bf16
+  return 4 * (store + frozen + heads + trainable + per_state + gathered) + bf16_copies;  // floats, then bf16
 }
 
 double micarl_run_seconds(const MicaRLSettings& s, int input_size, int actions) {
