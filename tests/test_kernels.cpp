@@ -170,6 +170,33 @@ TEST_CASE("unit_products: a fan-in block's two row ranges against its units, wit
       float sequential = 0;
       for (int r = 0; r < d; ++r) sequential = std::fma(x(r < u.head ? r : u.first + r - u.head, 0), w(0, r), sequential);
       CHECK(out[0] == sequential);
+
+      // With a bias, act(sum + bias): the float add, then Eigen's packet functions on every value
+      // (an aligned array of whole packets takes them for all its elements).
+      const Eigen::VectorXf bias = random_matrix(u.units, 1, rng);
+      const int padded = (u.units * u.states + 15) / 16 * 16;
+      Eigen::ArrayXf pre = Eigen::ArrayXf::Zero(padded);
+      for (int b = 0; b < u.states; ++b)
+        for (int j = 0; j < u.units; ++j) pre[b * u.units + j] = out[b * sb + j * sj] + bias[j];
+      for (const auto activation : {kernels::UnitActivation::tanh, kernels::UnitActivation::relu}) {
+        std::vector<float> act(out.size(), -7.0f);
+        kernels::unit_products(u.head, u.first, u.recent, u.states, px.data(), u.units, wr.data(), ldw, act.data(), sb,
+                               sj, bias.data(), activation);
+        const Eigen::ArrayXf expected_act =
+            activation == kernels::UnitActivation::tanh ? Eigen::ArrayXf(pre.tanh()) : Eigen::ArrayXf(pre.max(0.0f));
+        bool same = true;
+        double off = 0;
+        for (int b = 0; b < u.states; ++b)
+          for (int j = 0; j < u.units; ++j) {
+            const float v = act[b * sb + j * sj];
+            same = same && v == expected_act[b * u.units + j];
+            const double formula = activation == kernels::UnitActivation::tanh ? std::tanh(double(pre[b * u.units + j]))
+                                                                              : std::max(0.0, double(pre[b * u.units + j]));
+            off = std::max(off, std::abs(v - formula));
+          }
+        CHECK(same);
+        CHECK(off < 1e-6);
+      }
     }
 }
 #endif

@@ -65,9 +65,13 @@ void CascadeQNetwork::complete_features(Eigen::Ref<Eigen::MatrixXf> features, in
 #ifdef MICARL_AVX512_KERNELS
         // The units along the lanes (block_weights_rows_): a few dozen rows per unit are too few
         // for dot products, whose sums end in a reduction across the lanes.
+        // The bias and the activation are applied in the kernel, on its registers.
         const Eigen::MatrixXf& wr = block_weights_rows_[k];
         kernels::unit_products(input_size_, first, d - input_size_, static_cast<int>(m), columns_.data(), block_size_,
-                               wr.data(), wr.rows(), features.data() + row, features.outerStride(), 1);
+                               wr.data(), wr.rows(), features.data() + row, features.outerStride(), 1,
+                               block_bias_[k].data(),
+                               activation_ == Activation::tanh ? kernels::UnitActivation::tanh : kernels::UnitActivation::relu);
+        continue;
 #else
         kernels::dot_products<float>(input_size_, static_cast<int>(m), columns_.data(), block_size_, w, d,
                                      features.data() + row, features.outerStride(), 1);

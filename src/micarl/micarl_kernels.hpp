@@ -179,8 +179,13 @@ void outer_products_adam(Eigen::Index length, int count_x, const float* const* x
 // over the rows [0, head) and then [first, first + recent) of x[b] in that order (r counts them),
 // each sum taken in that order. wr holds the weights row after row (ldw: a multiple of 16, at least
 // count_w; zero past count_w).
+// With `bias` (count_w values), each sum s becomes act(s + bias[j]) before it is stored (the
+// frozen blocks' units in acting): the add as a float add, then Eigen's packet tanh (or max with
+// zero) on every lane, the same function of s whatever the state's place in memory.
+enum class UnitActivation { tanh, relu };
 void unit_products(Eigen::Index head, Eigen::Index first, Eigen::Index recent, int count_x, const float* const* x,
-                   int count_w, const float* wr, Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj);
+                   int count_w, const float* wr, Eigen::Index ldw, float* out, Eigen::Index sb, Eigen::Index sj,
+                   const float* bias = nullptr, UnitActivation activation = UnitActivation::tanh);
 // The gradient of those weights, the units along the lanes: out[r + j*ldo] = sum_b x[b][row_r]
 // gt[b*ldg + j], j < count_g, r counting the rows as above, each sum taken over the states in
 // order (so bit for bit outer_products on each range). gt holds the gradient state after state

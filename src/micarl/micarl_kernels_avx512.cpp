@@ -341,7 +341,7 @@ namespace {
 
 template <int BB, int P>
 inline void unit_tile(Index head, Index first, Index recent, const float* const* x, int units, const float* wr,
-                      Index ldw, float* out, Index sb, Index sj) {
+                      Index ldw, float* out, Index sb, Index sj, const float* bias, UnitActivation activation) {
   __m512 acc[BB][P];
   for (int i = 0; i < BB; ++i)
     for (int p = 0; p < P; ++p) acc[i][p] = _mm512_setzero_ps();
@@ -362,6 +362,19 @@ inline void unit_tile(Index head, Index first, Index recent, const float* const*
       }
     }
   }
+  if (bias) {  // act(sum + bias), on whole packets
+    __m512 b[P];
+    for (int p = 0; p < P; ++p) {
+      const int count = std::min(16, units - 16 * p);
+      b[p] = count > 0 ? _mm512_maskz_loadu_ps(tail_mask(count), bias + 16 * p) : _mm512_setzero_ps();
+    }
+    for (int i = 0; i < BB; ++i)
+      for (int p = 0; p < P; ++p) {
+        const __m512 u = _mm512_add_ps(acc[i][p], b[p]);
+        acc[i][p] = activation == UnitActivation::tanh ? Eigen::internal::ptanh(u)
+                                                        : Eigen::internal::pmax(u, _mm512_setzero_ps());
+      }
+  }
   for (int i = 0; i < BB; ++i)
     for (int p = 0; p < P; ++p) {
       const int from = 16 * p, count = std::min(16, units - from);
@@ -376,34 +389,24 @@ inline void unit_tile(Index head, Index first, Index recent, const float* const*
     }
 }
 
-template <int P>
-void unit_packets(Index head, Index first, Index recent, int count_x, const float* const* x, int units,
-                  const float* wr, Index ldw, float* out, Index sb, Index sj) {
-  for (int b = 0; b < count_x; b += kStates) {
-    switch (std::min(kStates, count_x - b)) {
-      case 4: unit_tile<4, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
-      case 3: unit_tile<3, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
-      case 2: unit_tile<2, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
-      default: unit_tile<1, P>(head, first, recent, x + b, units, wr, ldw, out + b * sb, sb, sj); break;
-    }
-  }
-}
-
 }  // namespace
 
 void unit_products(Index head, Index first, Index recent, int count_x, const float* const* x, int count_w,
-                   const float* wr, Index ldw, float* out, Index sb, Index sj) {
+                   const float* wr, Index ldw, float* out, Index sb, Index sj, const float* bias,
+                   UnitActivation activation) {
   // Up to 4 packets (64 units) per pass over the rows; wider blocks in several passes.
   for (int j = 0; j < count_w; j += 64) {
     const int units = std::min(64, count_w - j), packets = (units + 15) / 16;
     const float* w = wr + j;
+    const float* bj = bias ? bias + j : nullptr;
     float* o = out + j * sj;
-    switch (packets) {
-      case 4: unit_packets<4>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
-      case 3: unit_packets<3>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
-      case 2: unit_packets<2>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
-      default: unit_packets<1>(head, first, recent, count_x, x, units, w, ldw, o, sb, sj); break;
-    }
+    with_width<4>(packets, [&](auto pt) {
+      for (int b = 0; b < count_x; b += kStates)
+        with_width<kStates>(std::min(kStates, count_x - b), [&](auto bt) {
+          unit_tile<decltype(bt)::value, decltype(pt)::value>(head, first, recent, x + b, units, w, ldw, o + b * sb, sb,
+                                                              sj, bj, activation);
+        });
+    });
   }
 }
 
