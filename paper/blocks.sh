@@ -20,6 +20,7 @@
 #   \coveragetable   the coverage study, REPRODUCE.md's generated block (make claims writes it)
 #   \settingsRows    how many settings paper/settings.md lists (its tables' rows before §12)
 #   \runstatus      REPRODUCE.md's status line: the runs without eval_end, the seeds 6-10 stored
+#   \bench{LOG}{NAME}, \benchbelow{LOG}{NAME}{LIMIT}{YES}{NO}  a figure of results/bench/bench-LOG.log
 #   counts: \runsStored \runsAvx \evalEndMissing \gridSettings \gridN \gridEta \gridE \gridSeed
 #           \mainSeeds \authorsCartPoleSeeds
 set -euo pipefail
@@ -248,6 +249,20 @@ status=$(awk '/^<!-- begin generated: status -->/ { inside = 1; next } /^<!-- en
   sed -e 's/`\([^`]*\)`/\\texttt{\1}/g' -e 's/_/\\_/g' -e 's/seeds \([0-9]*\)-\([0-9]*\)/seeds \1--\2/g')
 echo "\\newcommand{\\runstatus}{$status}"
 echo "\\newcommand{\\settingsRows}{$(awk '/^## 12\./ { stop = 1 } !stop && /^\| / && !/^\|---/ && !/^\| (setting|column) \|/' paper/settings.md | wc -l)}"
+
+# --- The stored bench logs (make bench-log) ------------------------------------------------------
+# \bench{LOG}{NAME}: figure NAME of results/bench/bench-LOG.log (to 3 significant digits);
+# \benchbelow{LOG}{NAME}{LIMIT}{YES}{NO}: YES when that figure is below LIMIT, else NO (TeX
+# compares the two as dimensions, so a verdict follows the stored figure).
+for log in results/bench/bench-*.log; do
+  [ -f "$log" ] || continue
+  key=$(basename "$log" .log); key=${key#bench-}
+  awk -v key="$key" '$1 == "bench:" && $3 ~ /^-?[0-9.]+$/ {
+      printf "\\expandafter\\def\\csname bench:%s:%s\\endcsname{%.3g}\n", key, $2, $3
+      printf "\\expandafter\\def\\csname benchraw:%s:%s\\endcsname{%s}\n", key, $2, $3 }' "$log"
+done
+echo "\\newcommand{\\bench}[2]{\\ifcsname bench:#1:#2\\endcsname\\csname bench:#1:#2\\endcsname\\else\\textbf{??}\\fi}"
+echo "\\newcommand{\\benchbelow}[5]{\\ifcsname benchraw:#1:#2\\endcsname\\ifdim\\csname benchraw:#1:#2\\endcsname pt<#3pt #4\\else #5\\fi\\else\\textbf{??}\\fi}"
 
 # --- Counts from the stored runs -----------------------------------------------------------------
 runs=$(find results/runs -name 'seed*.csv' | LC_ALL=C sort)

@@ -232,7 +232,7 @@ TEST_CASE("a report keeps every byte outside its blocks and its marker lines; a 
 TEST_CASE("a malformed, unmatched or nested marker or an unknown kind is an error naming FILE:LINE") {
   const std::string end = "<!-- end generated -->\n";
   CHECK(parse_error("a\n\n<!-- begin generated: figures x -->\n" + end) ==
-        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, authors-runs, bench, changes, cost, coverage, "
+        "R.md:3: unknown generated block 'figures' (known: ablations, anchors, authors-runs, bench, bench-targets, changes, cost, coverage, "
         "final-values, status, summary, sweep, verdicts)");
   CHECK(parse_error("a\n<!-- begin generated: summary -->\nb\n") == "R.md:2: the block 'summary' begun here has no end marker");
   CHECK(parse_error("a\nb\n" + end) == "R.md:3: an end marker without a begin marker");
@@ -473,6 +473,17 @@ TEST_CASE("bench: a stored bench log's machine, load and figures, each with its 
                                           "| `sgemm` | 12.35 | GFLOP/s | 0.1235 |\n");  // its ratio from the log's peak
   CHECK(render({"bench-x.log", "micarl_train_gflops"}) == head + "| `micarl_train_gflops` | 25 | GFLOP/s | 0.25 |\n");
   CHECK_THROWS_WITH_AS(render({"bench-x.log", "nothing"}), (root + "/bench/bench-x.log: no figure nothing").c_str(), ResultsFileError);
+
+  // bench-targets: each target judged on the stored figure, no verdict typed by hand.
+  const auto targets = [&](const std::vector<std::string>& args) { return render_block("bench-targets", args, {{}, none, in}); };
+  const std::string about = head.substr(0, head.find("| figure"));
+  CHECK(targets({"bench-x.log", "kernel_x_of_peak", "<", "1", "kernel_x_of_peak", "<", "0.5", "kernel_x_of_peak", "<=", "0.5"}) ==
+        about + "| figure | target | value | met |\n|---|---|---|---|\n| `kernel_x_of_peak` | < 1 x | 0.5 x | **met** |\n"
+                "| `kernel_x_of_peak` | < 0.5 x | 0.5 x | **not met** |\n| `kernel_x_of_peak` | <= 0.5 x | 0.5 x | **met** |\n");
+  CHECK_THROWS_WITH_AS(targets({"bench-x.log", "nothing", "<", "1"}), (root + "/bench/bench-x.log: no figure nothing").c_str(),
+                       ResultsFileError);
+  CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", ">", "1"}), std::invalid_argument);
+  CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", "<"}), std::invalid_argument);
   fs::remove_all(root);
 }
 

@@ -559,34 +559,73 @@ std::string authors_runs_block(const Args& args, const ReportSources& s) {
 // bench FILE [NAME...]: a stored `make bench-log` log (RESULTS/bench/FILE): the machine it was
 // taken on, how busy it was, and its figures (NAME...: only those, in that order; a figure's
 // `_of_peak` ratio beside it when the log has one).
-std::string bench_block(const Args& args, const ReportSources& s) {
-  if (args.empty()) throw std::invalid_argument("bench takes a stored log of results/bench/ (bench FILE [NAME...])");
-  const std::string path = s.inputs.results_dir + "/bench/" + args[0];
-  std::ifstream in(path);
-  if (!in) throw ResultsFileError(path + ": no such stored bench log (make bench-log)");
+// A stored bench log (make bench-log): its provenance lines (# KEY = VALUE) and its figures.
+struct BenchLog {
+  std::string path;
   std::map<std::string, std::string> about;
   std::vector<std::pair<std::string, std::pair<std::string, std::string>>> figures;  // name -> (value, unit)
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("# ", 0) == 0) {
-      const size_t eq = line.find(" = ");
-      if (eq != std::string::npos) about[line.substr(2, eq - 2)] = line.substr(eq + 3);
-    } else if (line.rfind("bench: ", 0) == 0) {
-      std::istringstream words(line.substr(7));
-      std::string name, value, unit;
-      if (!(words >> name >> value >> unit)) throw ResultsFileError(path + ": a bench line without NAME VALUE UNIT: " + line);
-      figures.push_back({name, {value, unit}});
-    }
-  }
-  const auto find = [&](const std::string& name) -> const std::pair<std::string, std::string>* {
+  const std::pair<std::string, std::string>* find(const std::string& name) const {
     for (const auto& f : figures)
       if (f.first == name) return &f.second;
     return nullptr;
-  };
-  const auto field = [&](const std::string& key) { return about.count(key) ? about[key] : std::string(kMissing); };
-  if (!find("fma_peak_fp32")) throw ResultsFileError(path + ": no fma_peak_fp32 figure");
-  std::string md = "`results/bench/" + args[0] + "`: " + field("cpu") + ", " + field("march") + " (" + field("compiler") +
-                   "), commit " + field("source_commit").substr(0, 7) + ", " + field("date") + "; load average before " +
-                   field("load_average_before") + "; other processes: " + field("other_processes_cpu") + ".\n\n";
+  }
+  std::string field(const std::string& key) const { return about.count(key) ? about.at(key) : std::string(kMissing); }
+};
+
+BenchLog read_bench_log(const std::string& file, const ReportSources& s) {
+  BenchLog log;
+  log.path = s.inputs.results_dir + "/bench/" + file;
+  std::ifstream in(log.path);
+  if (!in) throw ResultsFileError(log.path + ": no such stored bench log (make bench-log)");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("# ", 0) == 0) {
+      const size_t eq = line.find(" = ");
+      if (eq != std::string::npos) log.about[line.substr(2, eq - 2)] = line.substr(eq + 3);
+    } else if (line.rfind("bench: ", 0) == 0) {
+      std::istringstream words(line.substr(7));
+      std::string name, value, unit;
+      if (!(words >> name >> value >> unit)) throw ResultsFileError(log.path + ": a bench line without NAME VALUE UNIT: " + line);
+      log.figures.push_back({name, {value, unit}});
+    }
+  }
+  if (!log.find("fma_peak_fp32")) throw ResultsFileError(log.path + ": no fma_peak_fp32 figure");
+  return log;
+}
+
+// The log's line of provenance: the machine, the build, how quiet the machine was.
+std::string bench_about(const std::string& file, const BenchLog& log) {
+  return "`results/bench/" + file + "`: " + log.field("cpu") + ", " + log.field("march") + " (" + log.field("compiler") +
+         "), commit " + log.field("source_commit").substr(0, 7) + ", " + log.field("date") + "; load average before " +
+         log.field("load_average_before") + "; other processes: " + log.field("other_processes_cpu") + ".\n\n";
+}
+
+// bench-targets FILE NAME OP LIMIT...: targets set on a log's figures (OP: < or <=), each row
+// the figure, its value and whether the target is met, so that no verdict is typed by hand.
+std::string bench_targets_block(const Args& args, const ReportSources& s) {
+  if (args.size() < 4 || (args.size() - 1) % 3 != 0)
+    throw std::invalid_argument("bench-targets takes a stored log and triples NAME OP LIMIT (OP: < or <=)");
+  const BenchLog log = read_bench_log(args[0], s);
+  std::string md = bench_about(args[0], log) + header({"figure", "target", "value", "met"});
+  for (size_t k = 1; k < args.size(); k += 3) {
+    const std::string &name = args[k], &op = args[k + 1];
+    if (op != "<" && op != "<=") throw std::invalid_argument("bench-targets: OP is < or <=, not " + op);
+    const auto* f = log.find(name);
+    if (!f) throw ResultsFileError(log.path + ": no figure " + name);
+    const double value = std::strtod(f->first.c_str(), nullptr), limit = std::strtod(args[k + 2].c_str(), nullptr);
+    const bool met = op == "<" ? value < limit : value <= limit;
+    md += row({"`" + name + "`", op + " " + args[k + 2] + " " + f->second, number(value) + " " + f->second,
+               met ? "**met**" : "**not met**"});
+  }
+  return md;
+}
+
+std::string bench_block(const Args& args, const ReportSources& s) {
+  if (args.empty()) throw std::invalid_argument("bench takes a stored log of results/bench/ (bench FILE [NAME...])");
+  const BenchLog log = read_bench_log(args[0], s);
+  const auto find = [&](const std::string& name) { return log.find(name); };
+  const std::string& path = log.path;
+  const auto& figures = log.figures;
+  std::string md = bench_about(args[0], log);
   md += header({"figure", "value", "unit", "of the FP32 peak (same run)"});
   std::vector<std::string> names(args.begin() + 1, args.end());
   if (names.empty())
@@ -618,7 +657,8 @@ const std::map<std::string, Renderer>& renderers() {
                                                          {"ablations", ablations_block},
                                                          {"anchors", anchors_block},
                                                          {"authors-runs", authors_runs_block},
-                                                         {"bench", bench_block}, {"status", status_block},
+                                                         {"bench", bench_block}, {"bench-targets", bench_targets_block},
+                                                         {"status", status_block},
                                                          {"changes", changes_block}};
   return kinds;
 }
