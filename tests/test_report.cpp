@@ -482,7 +482,10 @@ TEST_CASE("bench: a stored bench log's machine, load and figures, each with its 
                 "| `kernel_x_of_peak` | < 0.5 x | 0.5 x | **not met** |\n| `kernel_x_of_peak` | <= 0.5 x | 0.5 x | **met** |\n");
   CHECK_THROWS_WITH_AS(targets({"bench-x.log", "nothing", "<", "1"}), (root + "/bench/bench-x.log: no figure nothing").c_str(),
                        ResultsFileError);
-  CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", ">", "1"}), std::invalid_argument);
+  CHECK(targets({"bench-x.log", "kernel_x_of_peak", ">=", "0.5", "kernel_x_of_peak", ">", "0.5"}) ==
+        about + "| figure | target | value | met |\n|---|---|---|---|\n| `kernel_x_of_peak` | >= 0.5 x | 0.5 x | **met** |\n"
+                "| `kernel_x_of_peak` | > 0.5 x | 0.5 x | **not met** |\n");
+  CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", "=", "1"}), std::invalid_argument);
   CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", "<"}), std::invalid_argument);
   fs::remove_all(root);
 }

@@ -599,20 +599,21 @@ std::string bench_about(const std::string& file, const BenchLog& log) {
          log.field("load_average_before") + "; other processes: " + log.field("other_processes_cpu") + ".\n\n";
 }
 
-// bench-targets FILE NAME OP LIMIT...: targets set on a log's figures (OP: < or <=), each row
-// the figure, its value and whether the target is met, so that no verdict is typed by hand.
+// bench-targets FILE NAME OP LIMIT...: targets set on a log's figures (OP: <, <=, >= or >), each
+// row the figure, its value and whether the target is met, so that no verdict is typed by hand.
 std::string bench_targets_block(const Args& args, const ReportSources& s) {
   if (args.size() < 4 || (args.size() - 1) % 3 != 0)
-    throw std::invalid_argument("bench-targets takes a stored log and triples NAME OP LIMIT (OP: < or <=)");
+    throw std::invalid_argument("bench-targets takes a stored log and triples NAME OP LIMIT (OP: <, <=, >= or >)");
   const BenchLog log = read_bench_log(args[0], s);
   std::string md = bench_about(args[0], log) + header({"figure", "target", "value", "met"});
   for (size_t k = 1; k < args.size(); k += 3) {
     const std::string &name = args[k], &op = args[k + 1];
-    if (op != "<" && op != "<=") throw std::invalid_argument("bench-targets: OP is < or <=, not " + op);
+    if (op != "<" && op != "<=" && op != ">=" && op != ">")
+      throw std::invalid_argument("bench-targets: OP is <, <=, >= or >, not " + op);
     const auto* f = log.find(name);
     if (!f) throw ResultsFileError(log.path + ": no figure " + name);
     const double value = std::strtod(f->first.c_str(), nullptr), limit = std::strtod(args[k + 2].c_str(), nullptr);
-    const bool met = op == "<" ? value < limit : value <= limit;
+    const bool met = op == "<" ? value < limit : op == "<=" ? value <= limit : op == ">=" ? value >= limit : value > limit;
     md += row({"`" + name + "`", op + " " + args[k + 2] + " " + f->second, number(value) + " " + f->second,
                met ? "**met**" : "**not met**"});
   }
