@@ -109,6 +109,10 @@ inline void dot_tile_columns(int jb, Index r0, Index r1, const float* const* x, 
   with_width<kColumns>(jb, [&](auto j) { dot_tile<BB, decltype(j)::value>(r0, r1, x, w, ldw, out, sb, sj, add, prefetch); });
 }
 
+// The rows of a dot product's chunks: `rows` (a chunk of every state stays in cache while each
+// column tile reads it), or with a single tile of columns the whole length (nothing is read twice).
+inline Index row_chunk(int count_w, Index length, Index rows) { return count_w <= kColumns ? length : rows; }
+
 // The widths of the column tiles: as even as possible, at most kColumns (52 = 6*7 + 5*2, not
 // 6*8 + 4, so no tile is much narrower than the others).
 inline int tile_width(int count, int first) {
@@ -295,10 +299,7 @@ void dot_products<float>(Index length, int count_x, const float* const* x, int c
   // A fan-in's delta head (no stored run has such a product on these kernels: the full cascade's
   // have n + A >= 12 columns).
   if (count_w <= kNarrow) return narrow_products<FloatOps>(length, count_x, x, count_w, w, ldw, out, sb, sj, prefetch);
-  // Rows in chunks, so that a chunk of every state stays in cache while each column tile reads it;
-  // with a single tile (count_w <= kColumns) nothing is read twice, and each state streams its
-  // whole column at once.
-  const Index chunk = count_w <= kColumns ? length : kRows;
+  const Index chunk = row_chunk(count_w, length, kRows);
   for (Index r0 = 0; r0 < length; r0 += chunk) {
     const Index r1 = std::min(length, r0 + chunk);
     const bool add = r0 > 0;
@@ -311,12 +312,9 @@ void dot_products<float>(Index length, int count_x, const float* const* x, int c
         const float* const* xb = x + b;
         const float* wj = w + j * ldw;
         float* o = out + b * sb + j * sj;
-        switch (bb) {
-          case 4: dot_tile_columns<4>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead); break;
-          case 3: dot_tile_columns<3>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-          case 2: dot_tile_columns<2>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-          default: dot_tile_columns<1>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-        }
+        with_width<kStates>(bb, [&](auto bt) {
+          dot_tile_columns<decltype(bt)::value>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead);
+        });
       }
       j += jb;
     }
@@ -637,7 +635,7 @@ void dot_products_bf16(Index length, int count_x, const bf16* const* x, int coun
     return;
   }
   if (count_w <= kNarrow) return narrow_products<Bf16Ops>(length, count_x, x, count_w, w, ldw, out, sb, sj, true);
-  const Index chunk = count_w <= kColumns ? length : kRowsBf16;  // one column tile: see dot_products
+  const Index chunk = row_chunk(count_w, length, kRowsBf16);
   for (Index r0 = 0; r0 < length; r0 += chunk) {
     const Index r1 = std::min(length, r0 + chunk);
     const bool add = r0 > 0;
@@ -650,12 +648,9 @@ void dot_products_bf16(Index length, int count_x, const bf16* const* x, int coun
         const bf16* const* xb = x + b;
         const bf16* wj = w + j * ldw;
         float* o = out + b * sb + j * sj;
-        switch (bb) {
-          case 4: dot_tile_bf16_columns<4>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead); break;
-          case 3: dot_tile_bf16_columns<3>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-          case 2: dot_tile_bf16_columns<2>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-          default: dot_tile_bf16_columns<1>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, nullptr); break;
-        }
+        with_width<kStates>(bb, [&](auto bt) {
+          dot_tile_bf16_columns<decltype(bt)::value>(jb, r0, r1, xb, wj, ldw, o, sb, sj, add, ahead);
+        });
       }
       j += jb;
     }
