@@ -487,6 +487,8 @@ TEST_CASE("bench: a stored bench log's machine, load and figures, each with its 
                 "| `kernel_x_of_peak` | > 0.5 x | 0.5 x | **not met** |\n");
   CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", "=", "1"}), std::invalid_argument);
   CHECK_THROWS_AS(targets({"bench-x.log", "kernel_x_of_peak", "<"}), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(targets({"bench-x.log", "kernel_x_of_peak", "<", "one"}),
+                       "bench-targets: the limit 'one' is not a number", std::invalid_argument);
   fs::remove_all(root);
 }
 

@@ -569,6 +569,12 @@ struct BenchLog {
       if (f.first == name) return &f.second;
     return nullptr;
   }
+  // A figure the block names: (value, unit), or an error naming the log.
+  const std::pair<std::string, std::string>& figure(const std::string& name) const {
+    const auto* f = find(name);
+    if (!f) throw ResultsFileError(path + ": no figure " + name);
+    return *f;
+  }
   std::string field(const std::string& key) const { return about.count(key) ? about.at(key) : std::string(kMissing); }
 };
 
@@ -610,11 +616,13 @@ std::string bench_targets_block(const Args& args, const ReportSources& s) {
     const std::string &name = args[k], &op = args[k + 1];
     if (op != "<" && op != "<=" && op != ">=" && op != ">")
       throw std::invalid_argument("bench-targets: OP is <, <=, >= or >, not " + op);
-    const auto* f = log.find(name);
-    if (!f) throw ResultsFileError(log.path + ": no figure " + name);
-    const double value = std::strtod(f->first.c_str(), nullptr), limit = std::strtod(args[k + 2].c_str(), nullptr);
+    const auto& f = log.figure(name);
+    char* end = nullptr;
+    const double limit = std::strtod(args[k + 2].c_str(), &end);
+    if (args[k + 2].empty() || *end != '\0') throw std::invalid_argument("bench-targets: the limit '" + args[k + 2] + "' is not a number");
+    const double value = std::strtod(f.first.c_str(), nullptr);
     const bool met = op == "<" ? value < limit : op == "<=" ? value <= limit : op == ">=" ? value >= limit : value > limit;
-    md += row({"`" + name + "`", op + " " + args[k + 2] + " " + f->second, number(value) + " " + f->second,
+    md += row({"`" + name + "`", op + " " + args[k + 2] + " " + f.second, number(value) + " " + f.second,
                met ? "**met**" : "**not met**"});
   }
   return md;
@@ -623,26 +631,22 @@ std::string bench_targets_block(const Args& args, const ReportSources& s) {
 std::string bench_block(const Args& args, const ReportSources& s) {
   if (args.empty()) throw std::invalid_argument("bench takes a stored log of results/bench/ (bench FILE [NAME...])");
   const BenchLog log = read_bench_log(args[0], s);
-  const auto find = [&](const std::string& name) { return log.find(name); };
-  const std::string& path = log.path;
-  const auto& figures = log.figures;
   std::string md = bench_about(args[0], log);
   md += header({"figure", "value", "unit", "of the FP32 peak (same run)"});
   std::vector<std::string> names(args.begin() + 1, args.end());
   if (names.empty())
-    for (const auto& f : figures)
+    for (const auto& f : log.figures)
       if (f.first.size() < 8 || f.first.compare(f.first.size() - 8, 8, "_of_peak") != 0) names.push_back(f.first);
   for (const auto& name : names) {
-    const auto* f = find(name);
-    if (!f) throw ResultsFileError(path + ": no figure " + name);
+    const auto& f = log.figure(name);
     const std::string base = name.size() > 7 && name.compare(name.size() - 7, 7, "_gflops") == 0 ? name.substr(0, name.size() - 7) : name;
     // The ratio the bench printed, else (a GFLOP/s figure) this figure over the same run's peak.
-    const auto* ratio = find(base + "_of_peak");
-    const double value = std::strtod(f->first.c_str(), nullptr), peak = std::strtod(find("fma_peak_fp32")->first.c_str(), nullptr);
+    const auto* ratio = log.find(base + "_of_peak");
+    const double value = std::strtod(f.first.c_str(), nullptr), peak = std::strtod(log.figure("fma_peak_fp32").first.c_str(), nullptr);
     const std::string of_peak = ratio                                                        ? number(std::strtod(ratio->first.c_str(), nullptr))
-                                : f->second == "GFLOP/s" && name != "fma_peak_fp32" && peak > 0 ? number(value / peak)
+                                : f.second == "GFLOP/s" && name != "fma_peak_fp32" && peak > 0 ? number(value / peak)
                                                                                               : std::string(kMissing);
-    md += row({"`" + name + "`", number(value), f->second, of_peak});
+    md += row({"`" + name + "`", number(value), f.second, of_peak});
   }
   return md;
 }
