@@ -475,6 +475,7 @@ constexpr Index kRowsBf16 = 2048;  // rows per chunk (4 KB of each column, as fo
 
 inline __m512bh as_bh(__m512i v) { return reinterpret_cast<__m512bh&>(v); }
 inline void in_register(__m512i& v) { __asm__("" : "+v"(v)); }
+inline __mmask32 tail_mask32(Index values) { return static_cast<__mmask32>((std::uint64_t(1) << values) - 1); }
 
 struct Bf16Ops {  // for narrow_products: 32 bf16 values per register, pairs summed by VDPBF16PS
   using T = bf16;
@@ -482,7 +483,7 @@ struct Bf16Ops {  // for narrow_products: 32 bf16 values per register, pairs sum
   static constexpr Index kValues = 32;
   static V load(const bf16* p) { return _mm512_loadu_si512(p); }
   static V load_first(const bf16* p, Index count) {
-    return _mm512_maskz_loadu_epi16(static_cast<__mmask32>((std::uint64_t(1) << count) - 1), p);
+    return _mm512_maskz_loadu_epi16(tail_mask32(count), p);
   }
   static void keep(V& v) { in_register(v); }
   static __m512 madd(__m512 acc, V x, V w) { return _mm512_dpbf16_ps(acc, as_bh(x), as_bh(w)); }
@@ -507,7 +508,7 @@ inline void dot_tile_bf16(Index r0, Index r1, const bf16* const* x, const bf16* 
     }
   }
   if (r < r1) {
-    const __mmask32 k = static_cast<__mmask32>((std::uint64_t(1) << (r1 - r)) - 1);
+    const __mmask32 k = tail_mask32(r1 - r);
     __m512i xv[BB];
     for (int i = 0; i < BB; ++i) xv[i] = _mm512_maskz_loadu_epi16(k, x[i] + r);
     for (int j = 0; j < JB; ++j) {
